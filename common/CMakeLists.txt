@@ -1,0 +1,18 @@
+# The common library every vsgrasp process links: LCM plumbing, conversions
+# between messages and OpenCV / ViSP / Eigen, clock, command line, config.
+add_library(vsgrasp_common
+  src/log.cpp
+  src/shutdown.cpp
+  src/clock.cpp
+  src/lcm_node.cpp
+  src/image_convert.cpp
+  src/pose_convert.cpp
+  src/camera_model.cpp
+  src/config.cpp
+  src/cli.cpp)
+target_include_directories(vsgrasp_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(vsgrasp_common SYSTEM PUBLIC ${VISP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(vsgrasp_common PUBLIC
+  vsgrasp_lcmtypes PkgConfig::LCM ${OpenCV_LIBS} ${VISP_LIBRARIES} Eigen3::Eigen CLI11::CLI11
+  Threads::Threads
+  PRIVATE yaml-cpp PkgConfig::TINYXML2)

@@ -1,0 +1,127 @@
+#pragma once
+// Typed publish/subscribe on top of lcm::LCM.
+//
+// Every subscription decodes into the generated type itself so that a buffer
+// that is truncated, of another type (fingerprint mismatch) or longer than the
+// type it claims to be is counted and logged, never handed to the handler and
+// never fatal. A handler that throws is counted and logged too.
+#include <lcm/lcm-cpp.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace vsgrasp {
+
+// Default LCM URL of the project: multicast that never leaves the host.
+constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+
+// $LCM_DEFAULT_URL if set and non-empty, else kDefaultLcmUrl.
+std::string default_lcm_url();
+
+struct MessageInfo {
+  std::string channel;
+  int64_t recv_utime = 0;  // wall clock at reception (us)
+  std::size_t bytes = 0;
+};
+
+struct ChannelStats {
+  uint64_t received = 0;       // buffers seen on the channel
+  uint64_t delivered = 0;      // decoded and handed to the handler
+  uint64_t decode_errors = 0;  // truncated, corrupt or another type
+  uint64_t size_errors = 0;    // decoded, but the buffer had trailing bytes
+  uint64_t handler_errors = 0; // the handler threw
+  uint64_t rejected() const { return decode_errors + size_errors + handler_errors; }
+};
+
+class LcmError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class LcmNode {
+ public:
+  // Throws LcmError if the URL cannot be opened. "" means default_lcm_url().
+  explicit LcmNode(const std::string& url = "");
+  ~LcmNode();
+  LcmNode(const LcmNode&) = delete;
+  LcmNode& operator=(const LcmNode&) = delete;
+
+  const std::string& url() const { return url_; }
+
+  // Encodes and publishes; false (and a log line) if LCM refused.
+  template <class Msg>
+  bool publish(const std::string& channel, const Msg& msg) {
+    const int n = msg.getEncodedSize();
+    if (n < 0) return publish_failed(channel, "cannot size message");
+    buffer_.resize(static_cast<std::size_t>(n));
+    if (msg.encode(buffer_.data(), 0, n) != n) return publish_failed(channel, "encode failed");
+    return publish_raw(channel, buffer_.data(), buffer_.size());
+  }
+  bool publish_raw(const std::string& channel, const void* data, std::size_t size);
+
+  template <class Msg>
+  using Handler = std::function<void(const Msg&, const MessageInfo&)>;
+
+  // Subscribes `handler` to `channel` (an LCM regex, implicitly anchored).
+  template <class Msg>
+  void subscribe(const std::string& channel, Handler<Msg> handler) {
+    auto sub = std::make_unique<TypedSubscription<Msg>>(this, channel, std::move(handler));
+    lcm_->subscribe(channel, &SubscriptionBase::on_buffer, static_cast<SubscriptionBase*>(sub.get()));
+    subscriptions_.push_back(std::move(sub));
+  }
+
+  // Waits at most timeout_s for one message and dispatches it.
+  // Returns 1 if a message was handled, 0 on time-out, -1 on error or signal.
+  int handle(double timeout_s);
+
+  // Dispatches messages until shutdown_requested() or stop(); calls on_tick
+  // (if given) at least every tick_s seconds of wall time.
+  void spin(double tick_s = 0.1, const std::function<void()>& on_tick = nullptr);
+  void stop() { stop_ = true; }
+
+  ChannelStats stats(const std::string& channel) const;
+  std::map<std::string, ChannelStats> all_stats() const { return stats_; }
+  uint64_t total_rejected() const;
+
+  lcm::LCM& raw() { return *lcm_; }
+
+ private:
+  struct SubscriptionBase {
+    SubscriptionBase(LcmNode* n, std::string ch) : node(n), channel(std::move(ch)) {}
+    virtual ~SubscriptionBase() = default;
+    void on_buffer(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+    // Returns bytes consumed (<0 on failure) and calls the handler on success.
+    virtual int decode(const void* data, uint32_t size) = 0;
+    virtual void deliver(const MessageInfo& info) = 0;
+    LcmNode* node;
+    std::string channel;
+  };
+  template <class Msg>
+  struct TypedSubscription : SubscriptionBase {
+    TypedSubscription(LcmNode* n, std::string ch, Handler<Msg> h)
+        : SubscriptionBase(n, std::move(ch)), handler(std::move(h)) {}
+    int decode(const void* data, uint32_t size) override {
+      return msg.decode(data, 0, static_cast<int>(size));
+    }
+    void deliver(const MessageInfo& info) override { handler(msg, info); }
+    Handler<Msg> handler;
+    Msg msg;
+  };
+
+  bool publish_failed(const std::string& channel, const char* why);
+  void note_rejection(const std::string& channel, const char* what, const std::string& detail);
+
+  std::string url_;
+  std::unique_ptr<lcm::LCM> lcm_;
+  std::vector<std::unique_ptr<SubscriptionBase>> subscriptions_;
+  std::map<std::string, ChannelStats> stats_;
+  std::vector<uint8_t> buffer_;
+  bool stop_ = false;
+};
+
+}  // namespace vsgrasp

@@ -1,0 +1,46 @@
+# Tests: GoogleTest binaries registered with ctest, plus helper processes.
+include(GoogleTest)
+
+add_library(vsgrasp_test_support STATIC support/test_support.cpp)
+target_include_directories(vsgrasp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(vsgrasp_test_support PRIVATE
+  VSGRASP_BINARY_DIR="${CMAKE_BINARY_DIR}" VSGRASP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# vsgrasp_add_test(NAME SOURCES... [LIBS ...]): one gtest binary, each TEST a ctest test.
+function(vsgrasp_add_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE vsgrasp_test_support vsgrasp_common GTest::gtest_main ${T_LIBS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+vsgrasp_add_test(test_lcmtypes SOURCES test_lcmtypes.cpp)
+vsgrasp_add_test(test_lcm_node SOURCES test_lcm_node.cpp)
+vsgrasp_add_test(test_image_convert SOURCES test_image_convert.cpp)
+vsgrasp_add_test(test_pose_camera SOURCES test_pose_camera.cpp)
+vsgrasp_add_test(test_config SOURCES test_config.cpp)
+
+add_executable(vsgrasp-test-lcm-peer helpers/lcm_peer.cpp)
+target_link_libraries(vsgrasp-test-lcm-peer PRIVATE vsgrasp_common)
+vsgrasp_add_test(test_two_process SOURCES test_two_process.cpp)
+add_dependencies(test_two_process vsgrasp-test-lcm-peer)
+
+# Java: a small subscriber compiled against lcm.jar and the generated jar.
+set(_jdir ${CMAKE_CURRENT_BINARY_DIR}/java)
+add_custom_command(
+  OUTPUT ${_jdir}/DecodeCheck.class
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${_jdir}
+  COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -cp ${LCM_JAR}:${VSGRASP_JAR} -d ${_jdir}
+          ${CMAKE_CURRENT_SOURCE_DIR}/java/DecodeCheck.java
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/java/DecodeCheck.java ${VSGRASP_JAR} vsgrasp_lcmtypes_jar
+  VERBATIM)
+add_custom_target(vsgrasp_test_java ALL DEPENDS ${_jdir}/DecodeCheck.class)
+vsgrasp_add_test(test_java_jar SOURCES test_java_jar.cpp)
+add_dependencies(test_java_jar vsgrasp_test_java)
+target_compile_definitions(test_java_jar PRIVATE
+  VSGRASP_JAVA="${Java_JAVA_EXECUTABLE}" VSGRASP_LCM_JAR="${LCM_JAR}"
+  VSGRASP_TYPES_JAR="${VSGRASP_JAR}" VSGRASP_TEST_JAVA_DIR="${_jdir}")

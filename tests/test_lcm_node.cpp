@@ -1,0 +1,124 @@
+// The common subscribe layer: bad buffers are counted and dropped, good ones
+// delivered, a throwing handler does not take the process down.
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "lcmtypes_fill.hpp"
+#include "support/test_support.hpp"
+#include "vsgrasp/common/clock.hpp"
+#include "vsgrasp/common/lcm_node.hpp"
+
+using namespace vsgrasp;
+
+namespace {
+// Dispatches until `done` or the time-out.
+template <class Pred>
+bool pump(LcmNode& node, Pred done, double timeout_s = 3.0) {
+  const int64_t end = wall_utime() + static_cast<int64_t>(timeout_s * 1e6);
+  while (!done()) {
+    if (wall_utime() > end) return false;
+    node.handle(0.05);
+  }
+  return true;
+}
+
+template <class T>
+std::vector<uint8_t> encode(const T& m) {
+  std::vector<uint8_t> buf(static_cast<std::size_t>(m.getEncodedSize()));
+  m.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  return buf;
+}
+}  // namespace
+
+TEST(LcmNode, DeliversTypedMessages) {
+  LcmNode node(test::private_lcm_url());
+  int got = 0;
+  tracked_pose_t last;
+  node.subscribe<tracked_pose_t>("HAND_POSE", [&](const tracked_pose_t& m, const MessageInfo& info) {
+    ++got;
+    last = m;
+    EXPECT_EQ(info.channel, "HAND_POSE");
+    EXPECT_GT(info.bytes, 0u);
+  });
+  ASSERT_TRUE(node.publish("HAND_POSE", fill::tracked_pose()));
+  ASSERT_TRUE(pump(node, [&] { return got == 1; }));
+  EXPECT_EQ(last.nmarkers, 4);
+  EXPECT_EQ(node.stats("HAND_POSE").delivered, 1u);
+  EXPECT_EQ(node.total_rejected(), 0u);
+}
+
+TEST(LcmNode, RejectsTruncatedOtherTypeAndOversizedBuffers) {
+  LcmNode node(test::private_lcm_url());
+  int got = 0;
+  node.subscribe<image_t>("CAMERA_BOTTOM", [&](const image_t&, const MessageInfo&) { ++got; });
+
+  auto img = encode(fill::image());
+  auto truncated = img;
+  truncated.resize(img.size() - 7);
+  auto oversized = img;
+  oversized.push_back(0xAB);
+  auto other = encode(fill::tracked_pose());
+
+  node.publish_raw("CAMERA_BOTTOM", truncated.data(), truncated.size());
+  node.publish_raw("CAMERA_BOTTOM", other.data(), other.size());
+  node.publish_raw("CAMERA_BOTTOM", oversized.data(), oversized.size());
+  node.publish_raw("CAMERA_BOTTOM", img.data(), 3);  // shorter than a fingerprint
+  node.publish_raw("CAMERA_BOTTOM", img.data(), img.size());
+
+  ASSERT_TRUE(pump(node, [&] { return node.stats("CAMERA_BOTTOM").received == 5; }));
+  const ChannelStats s = node.stats("CAMERA_BOTTOM");
+  EXPECT_EQ(got, 1);
+  EXPECT_EQ(s.delivered, 1u);
+  EXPECT_EQ(s.decode_errors, 3u);
+  EXPECT_EQ(s.size_errors, 1u);
+  EXPECT_EQ(node.total_rejected(), 4u);
+}
+
+TEST(LcmNode, ThrowingHandlerIsCountedNotFatal) {
+  LcmNode node(test::private_lcm_url());
+  int calls = 0;
+  node.subscribe<base_command_t>("BASE_COMMAND", [&](const base_command_t& m, const MessageInfo&) {
+    ++calls;
+    if (m.vx > 1) throw std::runtime_error("vx out of range");
+  });
+  auto bad = fill::base_command();
+  bad.vx = 5;
+  node.publish("BASE_COMMAND", bad);
+  node.publish("BASE_COMMAND", fill::base_command());
+  ASSERT_TRUE(pump(node, [&] { return calls == 2; }));
+  EXPECT_EQ(node.stats("BASE_COMMAND").handler_errors, 1u);
+  EXPECT_EQ(node.stats("BASE_COMMAND").delivered, 1u);
+}
+
+TEST(LcmNode, HandleTimesOutAndSpinStops) {
+  LcmNode node(test::private_lcm_url());
+  const int64_t t0 = wall_utime();
+  EXPECT_EQ(node.handle(0.1), 0);
+  const double waited = (wall_utime() - t0) * 1e-6;
+  EXPECT_GE(waited, 0.09);
+  EXPECT_LT(waited, 1.0);
+
+  int ticks = 0;
+  node.spin(0.02, [&] {
+    if (++ticks == 3) node.stop();
+  });
+  EXPECT_EQ(ticks, 3);
+}
+
+TEST(LcmNode, BadUrlIsAnError) {
+  EXPECT_THROW(LcmNode("nosuchprovider://x"), LcmError);
+}
+
+TEST(Clock, SimClockFollowsObservedTimeMonotonically) {
+  Clock c(Clock::Source::Sim);
+  EXPECT_EQ(c.now(), 0);
+  c.observe(1000);
+  c.observe(500);  // late message: time does not go back
+  EXPECT_EQ(c.now(), 1000);
+  EXPECT_DOUBLE_EQ(c.age(800), 200e-6);
+  c.reset();
+  EXPECT_EQ(c.now(), 0);
+  Clock w;
+  EXPECT_NEAR(static_cast<double>(w.now()), static_cast<double>(wall_utime()), 1e5);
+}
