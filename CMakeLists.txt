@@ -31,4 +31,5 @@ enable_testing()
 
 add_subdirectory(lcmtypes)
 add_subdirectory(common)
+add_subdirectory(sim)
 add_subdirectory(tests)

@@ -44,3 +44,5 @@ add_dependencies(test_java_jar vsgrasp_test_java)
 target_compile_definitions(test_java_jar PRIVATE
   VSGRASP_JAVA="${Java_JAVA_EXECUTABLE}" VSGRASP_LCM_JAR="${LCM_JAR}"
   VSGRASP_TYPES_JAR="${VSGRASP_JAR}" VSGRASP_TEST_JAVA_DIR="${_jdir}")
+
+vsgrasp_add_test(test_robot_model SOURCES test_robot_model.cpp LIBS vsgrasp_robot_model)
