@@ -1,1 +1,2 @@
 add_subdirectory(robot_model)
+add_subdirectory(physics)

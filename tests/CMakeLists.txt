@@ -46,3 +46,4 @@ target_compile_definitions(test_java_jar PRIVATE
   VSGRASP_TYPES_JAR="${VSGRASP_JAR}" VSGRASP_TEST_JAVA_DIR="${_jdir}")
 
 vsgrasp_add_test(test_robot_model SOURCES test_robot_model.cpp LIBS vsgrasp_robot_model)
+vsgrasp_add_test(test_sim_physics SOURCES test_sim_physics.cpp LIBS vsgrasp_sim_physics TIMEOUT 300)
