@@ -1,2 +1,3 @@
 add_subdirectory(robot_model)
 add_subdirectory(physics)
+add_subdirectory(render)

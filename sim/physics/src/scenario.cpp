@@ -9,7 +9,7 @@ namespace vsgrasp::sim {
 
 std::map<std::string, double> Scenario::rest_pose() {
   return {{"RShoulderPitch", 1.45}, {"RShoulderRoll", -0.12}, {"RElbowYaw", 1.6},  {"RElbowRoll", 0.35},
-          {"RWristYaw", 0.0},      {"RHand", 0.98},          {"HeadYaw", 0.0},    {"HeadPitch", 0.15}};
+          {"RWristYaw", 0.0},      {"RHand", 0.98},          {"HeadYaw", 0.0},    {"HeadPitch", -0.05}};
 }
 
 namespace {
