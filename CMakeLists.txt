@@ -19,7 +19,7 @@ find_package(PkgConfig REQUIRED)
 # LCM 1.3.1 (Debian) ships no CMake package: pkg-config only.
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_package(Threads REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d objdetect features2d highgui)
 find_package(VISP 3.5 REQUIRED COMPONENTS visp_core visp_vision)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)

@@ -16,8 +16,15 @@ std::string default_lcm_url() {
   return kDefaultLcmUrl;
 }
 
+std::string with_receive_buffer(const std::string& url, std::size_t bytes) {
+  // Images are ~1 MB: with the kernel's default UDP receive buffer (~200 KB)
+  // LCM drops their fragments. Ask for a bigger buffer unless the URL says.
+  if (url.rfind("udpm://", 0) != 0 || url.find("recv_buf_size=") != std::string::npos) return url;
+  return url + (url.find('?') == std::string::npos ? "?" : "&") + "recv_buf_size=" + std::to_string(bytes);
+}
+
 LcmNode::LcmNode(const std::string& url) : url_(url.empty() ? default_lcm_url() : url) {
-  lcm_ = std::make_unique<lcm::LCM>(url_);
+  lcm_ = std::make_unique<lcm::LCM>(with_receive_buffer(url_, kReceiveBufferBytes));
   if (!lcm_->good()) throw LcmError("cannot open LCM URL '" + url_ + "'");
 }
 

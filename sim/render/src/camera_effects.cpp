@@ -1,19 +1,17 @@
 #include "vsgrasp/sim/camera_effects.hpp"
 
 #include <opencv2/calib3d.hpp>
+#include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 namespace vsgrasp::sim {
 
-LensDistortion::LensDistortion(const PinholeCamera& cam, const std::vector<double>& k, int margin) : render_(cam) {
+LensDistortion::LensDistortion(const PinholeCamera& cam, const std::vector<double>& k, int max_margin) : render_(cam) {
   bool any = false;
   for (double v : k) any = any || v != 0.0;
   enabled_ = any;
   if (!enabled_) return;
-  render_.width = cam.width + 2 * margin;
-  render_.height = cam.height + 2 * margin;
-  render_.cx = cam.cx + margin;
-  render_.cy = cam.cy + margin;
   // For every output (distorted) pixel, where it comes from in the pinhole render.
   std::vector<cv::Point2f> distorted;
   distorted.reserve(static_cast<std::size_t>(cam.width) * cam.height);
@@ -23,6 +21,18 @@ LensDistortion::LensDistortion(const PinholeCamera& cam, const std::vector<doubl
   std::vector<cv::Point2f> normalised;
   cv::undistortPoints(distorted, normalised, K, cv::Mat(k), cv::noArray(), cv::noArray(),
                       cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-10));
+  // Margin: how far outside the output image the distorted border reaches
+  // into the pinhole image, plus room for bilinear interpolation.
+  double reach = 0;
+  for (std::size_t i = 0; i < normalised.size(); ++i) {
+    const double u = cam.fx * normalised[i].x + cam.cx, v = cam.fy * normalised[i].y + cam.cy;
+    reach = std::max({reach, -u, -v, u - (cam.width - 1), v - (cam.height - 1)});
+  }
+  const int margin = std::min(max_margin, static_cast<int>(std::ceil(reach)) + 2);
+  render_.width = cam.width + 2 * margin;
+  render_.height = cam.height + 2 * margin;
+  render_.cx = cam.cx + margin;
+  render_.cy = cam.cy + margin;
   cv::Mat mx(cam.height, cam.width, CV_32FC1), my(cam.height, cam.width, CV_32FC1);
   for (int v = 0, i = 0; v < cam.height; ++v)
     for (int u = 0; u < cam.width; ++u, ++i) {
@@ -39,17 +49,31 @@ cv::Mat LensDistortion::apply(const cv::Mat& pinhole) const {
   return out;
 }
 
-void apply_effects(cv::Mat& image, const ImageEffects& fx, cv::RNG& rng) {
+void SensorNoise::build(const cv::Size& size, int type, double sigma) {
+  cv::RNG table_rng(0x5eed);
+  cv::Mat n(size.height * 2, size.width, CV_MAKETYPE(CV_16S, CV_MAT_CN(type)));
+  table_rng.fill(n, cv::RNG::NORMAL, 0, sigma);
+  cv::Mat neg = -n;
+  n.convertTo(positive_, CV_MAKETYPE(CV_8U, CV_MAT_CN(type)));  // saturates negatives to 0
+  neg.convertTo(negative_, CV_MAKETYPE(CV_8U, CV_MAT_CN(type)));
+  sigma_ = sigma;
+  size_ = size;
+  type_ = type;
+}
+
+void SensorNoise::apply(cv::Mat& image, double sigma, cv::RNG& rng) {
+  if (sigma <= 0) return;
+  if (sigma != sigma_ || image.size() != size_ || image.type() != type_) build(image.size(), image.type(), sigma);
+  const int row = rng.uniform(0, size_.height);
+  const cv::Rect win(0, row, size_.width, size_.height);
+  cv::add(image, positive_(win), image);
+  cv::subtract(image, negative_(win), image);
+}
+
+void apply_effects(cv::Mat& image, const ImageEffects& fx, SensorNoise& noise, cv::RNG& rng) {
   if (fx.exposure_gain != 1.0) image.convertTo(image, -1, fx.exposure_gain, 0);
   if (fx.blur_sigma > 0.05) cv::GaussianBlur(image, image, cv::Size(0, 0), fx.blur_sigma);
-  if (fx.noise_sigma > 0) {
-    cv::Mat noise(image.size(), CV_16SC3);
-    rng.fill(noise, cv::RNG::NORMAL, 0, fx.noise_sigma);
-    cv::Mat wide;
-    image.convertTo(wide, CV_16SC3);
-    wide += noise;
-    wide.convertTo(image, CV_8UC3);
-  }
+  noise.apply(image, fx.noise_sigma, rng);
 }
 
 }  // namespace vsgrasp::sim

@@ -157,7 +157,7 @@ cv::Mat SceneRenderer::render_pinhole(const SimWorld& world) { return render_pin
 
 cv::Mat SceneRenderer::render(const SimWorld& world, const ImageEffects& effects, cv::RNG& rng) {
   cv::Mat img = lens_.apply(render_pinhole(world));
-  apply_effects(img, effects, rng);
+  apply_effects(img, effects, noise_, rng);
   return img;
 }
 

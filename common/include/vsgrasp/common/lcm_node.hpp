@@ -23,6 +23,12 @@ constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 // $LCM_DEFAULT_URL if set and non-empty, else kDefaultLcmUrl.
 std::string default_lcm_url();
 
+// UDP receive buffer every node asks for (the kernel caps it at
+// net.core.rmem_max; ./vsgrasp setup raises that to this size).
+constexpr std::size_t kReceiveBufferBytes = 8u << 20;
+// The URL with recv_buf_size=bytes added, for udpm URLs that do not set it.
+std::string with_receive_buffer(const std::string& url, std::size_t bytes);
+
 struct MessageInfo {
   std::string channel;
   int64_t recv_utime = 0;  // wall clock at reception (us)

@@ -23,7 +23,7 @@ class BulletRobot;
 
 struct WorldOptions {
   double dt = 1.0 / 240.0;   // physics step (s)
-  int solver_iterations = 60;
+  int solver_iterations = 50;
 };
 
 struct Contact {

@@ -18,7 +18,7 @@ struct ImageEffects {
 class LensDistortion {
  public:
   // camera: the output intrinsics; k: plumb-bob k1 k2 p1 p2 k3 (empty: none).
-  LensDistortion(const PinholeCamera& camera, const std::vector<double>& k, int margin = 16);
+  LensDistortion(const PinholeCamera& camera, const std::vector<double>& k, int max_margin = 64);
   bool enabled() const { return enabled_; }
   // The pinhole camera to render (with a margin around the output image).
   const PinholeCamera& render_camera() const { return render_; }
@@ -31,6 +31,21 @@ class LensDistortion {
   cv::Mat map1_, map2_;
 };
 
-void apply_effects(cv::Mat& image, const ImageEffects& fx, cv::RNG& rng);
+// Gaussian sensor noise from a precomputed table (drawing 1M Gaussian
+// samples per frame would cost more than rendering): each frame adds a
+// window of the table at a random offset, with saturation.
+class SensorNoise {
+ public:
+  void apply(cv::Mat& image, double sigma, cv::RNG& rng);
+
+ private:
+  void build(const cv::Size& size, int type, double sigma);
+  double sigma_ = -1;
+  cv::Size size_;
+  int type_ = -1;
+  cv::Mat positive_, negative_;  // |noise| split by sign, twice the image height
+};
+
+void apply_effects(cv::Mat& image, const ImageEffects& fx, SensorNoise& noise, cv::RNG& rng);
 
 }  // namespace vsgrasp::sim

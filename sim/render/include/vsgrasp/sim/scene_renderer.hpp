@@ -49,6 +49,7 @@ class SceneRenderer {
   std::shared_ptr<const RobotModel> model_;
   CameraSpec camera_;
   LensDistortion lens_;
+  SensorNoise noise_;
   std::unique_ptr<GlRenderer> gl_;
   HandPlateLayout plate_;
   int mesh_box_ = -1, mesh_cyl_ = -1, mesh_sphere_ = -1, mesh_quad_ = -1;

@@ -1,0 +1,7 @@
+# vsgrasp-sim: the simulator library (no LCM inside) and its LCM process.
+add_library(vsgrasp_sim_app src/command_gate.cpp src/joint_sensor.cpp src/grasp_monitor.cpp src/simulator.cpp)
+target_include_directories(vsgrasp_sim_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vsgrasp_sim_app PUBLIC vsgrasp_sim_render vsgrasp_sim_physics vsgrasp_common)
+add_executable(vsgrasp-sim src/main.cpp)
+target_link_libraries(vsgrasp-sim PRIVATE vsgrasp_sim_app)
+target_compile_definitions(vsgrasp-sim PRIVATE VSGRASP_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")

@@ -1,0 +1,333 @@
+// vsgrasp-sim: Bullet simulation of Pepper and its bottom camera on LCM.
+// Stands in for the robot (ARM_/HEAD_/BASE_/HAND_COMMAND in, ROBOT_STATE out)
+// and for the camera (CAMERA_BOTTOM, CAMERA_BOTTOM_INFO), plus SIM_CONTROL in
+// and SIM_TRUTH / SIM_STATUS out. --realtime paces on the wall clock;
+// --lockstep advances one camera period only once a command stamped with the
+// last image's utime has come back (or a time-out, counted).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <numeric>
+#include <opencv2/highgui.hpp>
+#include <thread>
+
+#include "vsgrasp/common/cli.hpp"
+#include "vsgrasp/common/config.hpp"
+#include "vsgrasp/common/image_convert.hpp"
+#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/common/log.hpp"
+#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/sim/simulator.hpp"
+
+using namespace vsgrasp;
+using namespace vsgrasp::sim;
+
+namespace {
+
+std::string default_models_dir() {
+  const char* env = std::getenv("VSGRASP_MODELS");
+  return env && *env ? env : VSGRASP_MODELS_DIR;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)))];
+}
+
+// Runs the benchmark of the issue: physics steps/s, render ms, lockstep RTF.
+int run_bench(const SimulatorOptions& base_opts, const std::string& url, int frames) {
+  using clk = std::chrono::steady_clock;
+  SimulatorOptions opts = base_opts;
+  // Physics alone.
+  double steps_per_s = 0;
+  {
+    SimulatorOptions o = opts;
+    o.camera = false;
+    Simulator sim(o, {});
+    const int n = 2400;
+    const auto t0 = clk::now();
+    for (int i = 0; i < n; ++i) sim.world().step();
+    steps_per_s = n / std::chrono::duration<double>(clk::now() - t0).count();
+  }
+  // Rendering alone (the camera image of the default scene, lens and sensor included).
+  std::vector<double> render_ms, pinhole_ms;
+  Simulator sim(opts, {});
+  cv::RNG rng(1);
+  ImageEffects fx;
+  fx.noise_sigma = sim.world().scenario().image_noise_sigma;
+  for (int i = 0; i < 5; ++i) sim.renderer()->render(sim.world(), fx, rng);  // warm-up
+  for (int i = 0; i < 200; ++i) {
+    const auto t0 = clk::now();
+    sim.renderer()->render_pinhole(sim.world());
+    const auto t1 = clk::now();
+    sim.renderer()->render(sim.world(), fx, rng);
+    const auto t2 = clk::now();
+    pinhole_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    render_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+  }
+  // Lockstep over LCM with a trivial consumer that answers each image.
+  double rtf = 0, frame_ms = 0;
+  uint64_t timeouts = 0;
+  {
+    std::atomic<bool> stop{false};
+    std::thread consumer([&] {
+      LcmNode node(url);
+      node.subscribe<image_t>("CAMERA_BOTTOM", [&](const image_t& img, const MessageInfo&) {
+        joint_command_t c;
+        c.utime = img.utime;
+        c.source_utime = img.utime;
+        c.num_joints = 0;
+        node.publish("ARM_COMMAND", c);
+      });
+      while (!stop) node.handle(0.05);
+    });
+    LcmNode node(url);
+    std::unique_ptr<Simulator> s;
+    SimOutputs out;
+    out.camera = [&](const image_t& img, const camera_info_t& info) {
+      node.publish("CAMERA_BOTTOM", img);
+      node.publish("CAMERA_BOTTOM_INFO", info);
+    };
+    out.robot_state = [&](const joint_state_t& m) { node.publish("ROBOT_STATE", m); };
+    out.truth = [&](const sim_truth_t& m) { node.publish("SIM_TRUTH", m); };
+    out.status = [&](const sim_status_t& m) { node.publish("SIM_STATUS", m); };
+    s = std::make_unique<Simulator>(opts, out);
+    node.subscribe<joint_command_t>("ARM_COMMAND", [&](const joint_command_t& c, const MessageInfo&) { s->on_arm_command(c); });
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // consumer subscribed
+    const auto t0 = clk::now();
+    for (int f = 0; f < frames; ++f) {
+      const int64_t t = s->advance_frame();
+      const auto deadline = clk::now() + std::chrono::seconds(1);
+      while (s->last_command_source_utime() < t) {
+        if (clk::now() > deadline) {
+          ++timeouts;
+          break;
+        }
+        node.handle(0.01);
+      }
+    }
+    const double wall = std::chrono::duration<double>(clk::now() - t0).count();
+    rtf = (frames / opts.fps) / wall;
+    frame_ms = 1000.0 * wall / frames;
+    stop = true;
+    consumer.join();
+  }
+  std::printf(
+      "{\n  \"benchmark\": \"vsgrasp-sim\",\n  \"gl_renderer\": \"%s\",\n  \"physics_dt_s\": %.6f,\n"
+      "  \"solver_iterations\": %d,\n  \"physics_steps_per_second\": %.1f,\n"
+      "  \"render_ms\": {\"median\": %.3f, \"p99\": %.3f, \"frames\": %zu, \"width\": %d, \"height\": %d,"
+      " \"includes\": \"GL render, readback, lens distortion, sensor noise\"},\n"
+      "  \"render_pinhole_ms\": {\"median\": %.3f, \"p99\": %.3f},\n"
+      "  \"lockstep\": {\"fps\": %.1f, \"frames\": %d, \"pixelformat\": \"%s\", \"wall_ms_per_frame\": %.3f,"
+      " \"real_time_factor\": %.2f, \"timeouts\": %llu},\n"
+      "  \"targets\": {\"render_ms_median_below\": 5.0, \"lockstep_rtf_at_least\": 10.0},\n"
+      "  \"met\": {\"render\": %s, \"lockstep\": %s}\n}\n",
+      sim.renderer()->gl_name().c_str(), opts.world.dt, opts.world.solver_iterations, steps_per_s,
+      percentile(render_ms, 0.5), percentile(render_ms, 0.99), render_ms.size(), opts.camera_spec.pinhole.width,
+      opts.camera_spec.pinhole.height, percentile(pinhole_ms, 0.5), percentile(pinhole_ms, 0.99), opts.fps, frames,
+      pixelformat_name(opts.pixelformat).c_str(), frame_ms, rtf, static_cast<unsigned long long>(timeouts),
+      percentile(render_ms, 0.5) < 5.0 ? "true" : "false", rtf >= 10.0 ? "true" : "false");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("vsgrasp-sim: Bullet simulation of Pepper and its bottom camera");
+  CommonOptions common;
+  add_common_options(app, common);
+  SimulatorOptions opts;
+  std::string models = default_models_dir(), format = "bgr";
+  bool lockstep = false, realtime = false, no_camera = false, no_distortion = false, window = false, headless = false,
+       bench = false, randomise = false, start_paused = false;
+  double lockstep_timeout = 1.0, duration = 0;
+  int64_t seed = 0;
+  int bench_frames = 300;
+  app.add_option("--models", models, "folder with pepper.urdf, box_texture.png, hand_plate.yaml")->capture_default_str();
+  app.add_option("--urdf", opts.urdf, "robot URDF (default MODELS/pepper.urdf)");
+  app.add_option("--box-texture", opts.box_texture, "box texture (default MODELS/box_texture.png)");
+  app.add_option("--plate", opts.plate_layout, "hand plate layout (default MODELS/hand_plate.yaml)");
+  app.add_flag("--realtime", realtime, "pace on the wall clock (default)");
+  app.add_flag("--lockstep", lockstep, "advance a frame only once the servo answered the last image");
+  app.add_option("--lockstep-timeout", lockstep_timeout, "wall seconds to wait for that answer")->capture_default_str();
+  app.add_option("--fps", opts.fps, "camera frame rate")->capture_default_str();
+  app.add_option("--latency", opts.latency, "camera latency, capture to publication (s, sim time)")->capture_default_str();
+  app.add_option("--state-rate", opts.state_rate, "ROBOT_STATE rate (Hz)")->capture_default_str();
+  app.add_option("--format", format, "image format: gray, rgb, bgr, mjpeg")->capture_default_str();
+  app.add_option("--jpeg-quality", opts.jpeg_quality, "MJPEG quality")->check(CLI::Range(1, 100))->capture_default_str();
+  app.add_option("--samples", opts.render_samples, "MSAA samples of the renderer")->capture_default_str();
+  app.add_flag("--no-camera", no_camera, "no rendering: run beside a real vsgrasp-camera");
+  app.add_flag("--no-distortion", no_distortion, "ideal pinhole camera (publishes no distortion)");
+  app.add_option("--dt", opts.world.dt, "physics step (s)")->capture_default_str();
+  app.add_option("--solver-iterations", opts.world.solver_iterations)->capture_default_str();
+  app.add_option("--seed", seed, "seed of the initial scenario");
+  app.add_flag("--randomise", randomise, "randomise the initial scenario with --seed");
+  app.add_flag("--paused", start_paused, "start paused (SIM_CONTROL resume or step)");
+  app.add_option("--duration", duration, "stop after this many sim seconds (0: run until stopped)");
+  app.add_flag("--headless", headless, "no window (default)");
+  app.add_flag("--window", window, "show the camera in a window if a display exists");
+  app.add_flag("--bench", bench, "print the benchmark JSON and exit");
+  app.add_option("--bench-frames", bench_frames, "frames of the lockstep benchmark")->capture_default_str();
+  if (const int rc = parse_command_line(app, argc, argv, common, "vsgrasp-sim"); rc >= 0) return rc;
+  if (lockstep && realtime) {
+    log_error("--lockstep and --realtime exclude each other");
+    return 2;
+  }
+  if (lockstep && no_camera) {
+    log_error("--lockstep needs the camera: the servo's commands are stamped with image utimes");
+    return 2;
+  }
+  if (opts.urdf == SimulatorOptions().urdf) opts.urdf = models + "/pepper.urdf";
+  if (opts.box_texture == SimulatorOptions().box_texture) opts.box_texture = models + "/box_texture.png";
+  if (opts.plate_layout == SimulatorOptions().plate_layout) opts.plate_layout = models + "/hand_plate.yaml";
+  opts.camera = !no_camera;
+  opts.camera_spec = pepper_camera(!no_distortion);
+  try {
+    opts.pixelformat = pixelformat_from_name(format);
+  } catch (const std::exception& e) {
+    log_error(e.what());
+    return 2;
+  }
+  if (window && !std::getenv("DISPLAY")) {
+    log_warn("--window: no DISPLAY, running headless");
+    window = false;
+  }
+
+  try {
+    if (bench) return run_bench(opts, common.lcm_url, bench_frames);
+
+    LcmNode node(common.lcm_url);
+    std::unique_ptr<Simulator> sim;
+    cv::Mat last_view;
+    SimOutputs out;
+    out.camera = [&](const image_t& img, const camera_info_t& info) {
+      node.publish("CAMERA_BOTTOM", img);
+      node.publish("CAMERA_BOTTOM_INFO", info);
+      if (window) last_view = to_bgr_mat(img);
+    };
+    out.robot_state = [&](const joint_state_t& m) { node.publish("ROBOT_STATE", m); };
+    out.truth = [&](const sim_truth_t& m) { node.publish("SIM_TRUTH", m); };
+    out.status = [&](const sim_status_t& m) { node.publish("SIM_STATUS", m); };
+    sim = std::make_unique<Simulator>(opts, out);
+    if (seed != 0 || randomise) {
+      sim_control_t c;
+      c.command = sim_control_t::COMMAND_RESET;
+      c.seed = seed;
+      c.scenario = unset_scenario_message(randomise);
+      std::string why;
+      if (!sim->on_control(c, &why)) {
+        log_error(why);
+        return 2;
+      }
+    }
+    sim->set_run_mode(lockstep ? sim_status_t::MODE_LOCKSTEP : sim_status_t::MODE_REALTIME);
+    if (start_paused) {
+      sim_control_t c;
+      c.command = sim_control_t::COMMAND_PAUSE;
+      sim->on_control(c);
+    }
+    bool reset_seen = false;
+    node.subscribe<joint_command_t>("ARM_COMMAND", [&](const joint_command_t& c, const MessageInfo&) { sim->on_arm_command(c); });
+    node.subscribe<joint_command_t>("HEAD_COMMAND", [&](const joint_command_t& c, const MessageInfo&) { sim->on_head_command(c); });
+    node.subscribe<base_command_t>("BASE_COMMAND", [&](const base_command_t& c, const MessageInfo&) { sim->on_base_command(c); });
+    node.subscribe<hand_command_t>("HAND_COMMAND", [&](const hand_command_t& c, const MessageInfo&) { sim->on_hand_command(c); });
+    node.subscribe<sim_control_t>("SIM_CONTROL", [&](const sim_control_t& c, const MessageInfo&) {
+      std::string why;
+      if (!sim->on_control(c, &why)) log_warn("SIM_CONTROL refused: ", why);
+      if (c.command == sim_control_t::COMMAND_RESET) {
+        reset_seen = true;
+        log_info("reset: seed ", c.seed, c.scenario.randomise ? " (randomised)" : "");
+      }
+    });
+    log_info(lockstep ? "lockstep" : "realtime", ", camera ", opts.camera ? "on" : "off", ", ", opts.fps, " fps, LCM ",
+             node.url(), sim->renderer() ? ", GL " + sim->renderer()->gl_name() : "");
+
+    using clk = std::chrono::steady_clock;
+    auto rtf_wall = clk::now();
+    int64_t rtf_sim = sim->utime();
+    auto last_status = clk::now();
+    const int64_t end_utime = duration > 0 ? sim->utime() + static_cast<int64_t>(duration * 1e6) : -1;
+    auto update_rtf = [&] {
+      const double wall = std::chrono::duration<double>(clk::now() - rtf_wall).count();
+      if (wall >= 1.0) {
+        sim->set_real_time_factor((sim->utime() - rtf_sim) * 1e-6 / wall);
+        rtf_wall = clk::now();
+        rtf_sim = sim->utime();
+      }
+    };
+    auto show = [&] {
+      if (window && !last_view.empty()) {
+        cv::imshow("vsgrasp-sim camera", last_view);
+        cv::waitKey(1);
+      }
+    };
+    auto paced_start = clk::now();
+    int64_t paced_sim = sim->utime();
+    while (!shutdown_requested() && (end_utime < 0 || sim->utime() < end_utime)) {
+      if (sim->paused()) {
+        node.handle(0.05);
+        if (clk::now() - last_status > std::chrono::milliseconds(500)) {
+          node.publish("SIM_STATUS", sim->status());
+          last_status = clk::now();
+        }
+        paced_start = clk::now();
+        paced_sim = sim->utime();
+        continue;
+      }
+      if (lockstep) {
+        const int64_t t = sim->advance_frame();
+        sim->consume_step_frame();
+        show();
+        update_rtf();
+        reset_seen = false;
+        const auto deadline = clk::now() + std::chrono::duration<double>(lockstep_timeout);
+        while (sim->last_command_source_utime() < t && !shutdown_requested() && !reset_seen) {
+          if (clk::now() > deadline) {
+            sim->count_lockstep_timeout();
+            break;
+          }
+          node.handle(std::min(0.05, std::chrono::duration<double>(deadline - clk::now()).count()));
+        }
+        while (node.handle(0) > 0) {
+        }
+        continue;
+      }
+      // Real time: one physics step per dt of wall time.
+      if (sim->step()) {
+        sim->consume_step_frame();
+        show();
+      }
+      update_rtf();
+      const auto due = paced_start + std::chrono::microseconds(sim->utime() - paced_sim);
+      do {
+        const double wait = std::chrono::duration<double>(due - clk::now()).count();
+        if (node.handle(std::max(0.0, wait)) <= 0 && wait <= 0) break;
+      } while (clk::now() < due);
+      if (clk::now() - due > std::chrono::milliseconds(500)) {  // far behind (slow machine): do not try to catch up
+        paced_start = clk::now();
+        paced_sim = sim->utime();
+      }
+    }
+    const sim_status_t s = sim->status();
+    log_info("stopped at sim time ", (sim->utime() - opts.start_utime) * 1e-6, " s: ", s.frame, " frames, ", s.rejected_commands,
+             " rejected commands, ", s.watchdog_stops, " watchdog stops, ", s.lockstep_timeouts, " lockstep time-outs");
+    return 0;
+  } catch (const RobotModelError& e) {
+    log_error(e.what());
+    return 2;
+  } catch (const ConfigError& e) {
+    log_error(e.what());
+    return 2;
+  } catch (const RenderError& e) {
+    log_error(e.what());
+    return 2;
+  } catch (const LcmError& e) {
+    log_error(e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    log_error(e.what());
+    return 2;
+  }
+}

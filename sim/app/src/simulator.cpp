@@ -1,0 +1,313 @@
+#include "vsgrasp/sim/simulator.hpp"
+
+#include <cmath>
+
+#include "vsgrasp/common/camera_model.hpp"
+#include "vsgrasp/common/hand_plate_layout.hpp"
+#include "vsgrasp/common/image_convert.hpp"
+#include "vsgrasp/common/pose_convert.hpp"
+
+namespace vsgrasp::sim {
+
+namespace {
+const std::vector<std::string> kArm = {"RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"};
+const std::vector<std::string> kHead = {"HeadYaw", "HeadPitch"};
+constexpr double kArmAcceleration = 12.0;   // rad/s^2
+constexpr double kHeadAcceleration = 15.0;  // rad/s^2
+}  // namespace
+
+CameraSpec pepper_camera(bool distortion) {
+  CameraSpec c;
+  c.pinhole.width = 640;
+  c.pinhole.height = 480;
+  c.pinhole.fx = 617.42;
+  c.pinhole.fy = 615.75;
+  c.pinhole.cx = 323.59;
+  c.pinhole.cy = 248.27;
+  c.pinhole.near_clip = 0.02;
+  c.pinhole.far_clip = 12.0;
+  if (distortion) c.distortion = {0.102, -0.274, -0.0007, 0.0012, 0.0};
+  return c;
+}
+
+camera_info_t camera_info_of(const CameraSpec& s) {
+  return make_camera_info(s.pinhole.width, s.pinhole.height, s.pinhole.fx, s.pinhole.fy, s.pinhole.cx, s.pinhole.cy,
+                          s.distortion, s.link);
+}
+
+Simulator::Simulator(const SimulatorOptions& options, SimOutputs outputs)
+    : options_(options), out_(std::move(outputs)), image_rng_(1) {
+  if (!(options_.fps > 0 && options_.fps <= 120)) throw std::invalid_argument("fps must be in (0, 120]");
+  if (!(options_.latency >= 0 && options_.latency <= 1.0)) throw std::invalid_argument("latency must be in [0, 1] s");
+  if (!(options_.state_rate > 0)) throw std::invalid_argument("state rate must be positive");
+  model_ = RobotModel::load(options_.urdf);
+  for (const auto& j : kArm) model_->joint(j);
+  for (const auto& j : kHead) model_->joint(j);
+  world_ = std::make_unique<SimWorld>(model_, options_.world);
+  if (options_.camera) {
+    const HandPlateLayout plate = load_hand_plate_layout(options_.plate_layout);
+    renderer_ = std::make_unique<SceneRenderer>(model_, options_.box_texture, plate, options_.camera_spec,
+                                                options_.render_samples);
+  }
+  arm_ = std::make_unique<JointVelocityGate>(*model_, kArm, kArmAcceleration, options_.watchdog);
+  head_ = std::make_unique<JointVelocityGate>(*model_, kHead, kHeadAcceleration, options_.watchdog);
+  base_ = BaseGate(0.55, 2.0, 0.5, 1.5, options_.watchdog);
+  reported_ = kArm;
+  reported_.push_back("RHand");
+  reported_.insert(reported_.end(), kHead.begin(), kHead.end());
+  info_ = camera_info_of(options_.camera_spec);
+  steps_per_state_ = std::max(1L, std::lround(1.0 / (options_.state_rate * options_.world.dt)));
+  episode_start_utime_ = options_.start_utime;
+  reset(Scenario(), 0);
+}
+
+Simulator::~Simulator() = default;
+
+int64_t Simulator::utime() const { return episode_start_utime_ + std::llround(world_->time() * 1e6); }
+
+void Simulator::reset(const Scenario& scenario, int64_t seed) {
+  // Time keeps going forward across resets, so no process sees it jump back.
+  if (episode_ > 0 || world_->time() > 0) episode_start_utime_ = utime() + 1000000;
+  world_->reset(scenario);
+  seed_ = seed;
+  ++episode_;
+  frame_ = 0;
+  step_index_ = 0;
+  next_capture_ = 0;
+  pending_.clear();
+  arm_->reset();
+  head_->reset();
+  base_.reset();
+  hand_.reset(world_->hand_target());
+  monitor_.reset();
+  std::vector<std::string> sensed = reported_;
+  sensor_.reset(sensed, scenario.calibration_sigma, scenario.encoder_noise, static_cast<uint64_t>(seed));
+  image_rng_ = cv::RNG(static_cast<uint64_t>(seed) * 7919 + 17);
+  if (renderer_) renderer_->set_plate_kind(scenario.hand_plate);
+  message_ = "reset, seed " + std::to_string(seed);
+}
+
+bool Simulator::on_arm_command(const joint_command_t& cmd) {
+  std::string why;
+  if (!arm_->accept(cmd, utime(), &why)) {
+    message_ = "ARM_COMMAND rejected: " + why;
+    return false;
+  }
+  return true;
+}
+
+bool Simulator::on_head_command(const joint_command_t& cmd) {
+  std::string why;
+  if (!head_->accept(cmd, utime(), &why)) {
+    message_ = "HEAD_COMMAND rejected: " + why;
+    return false;
+  }
+  return true;
+}
+
+bool Simulator::on_base_command(const base_command_t& cmd) {
+  std::string why;
+  if (!base_.accept(cmd, utime(), &why)) {
+    message_ = "BASE_COMMAND rejected: " + why;
+    return false;
+  }
+  return true;
+}
+
+bool Simulator::on_hand_command(const hand_command_t& cmd) {
+  std::string why;
+  if (!hand_.accept(cmd, utime(), &why)) {
+    message_ = "HAND_COMMAND rejected: " + why;
+    return false;
+  }
+  return true;
+}
+
+bool Simulator::on_control(const sim_control_t& msg, std::string* why) {
+  switch (msg.command) {
+    case sim_control_t::COMMAND_RESET: {
+      try {
+        reset(scenario_from_message(msg.scenario, msg.seed), msg.seed);
+      } catch (const std::exception& e) {
+        ++rejected_controls_;
+        message_ = std::string("reset rejected: ") + e.what();
+        if (why) *why = message_;
+        return false;
+      }
+      paused_ = false;
+      step_frames_ = 0;
+      return true;
+    }
+    case sim_control_t::COMMAND_PAUSE: paused_ = true; return true;
+    case sim_control_t::COMMAND_RESUME:
+      paused_ = false;
+      step_frames_ = 0;
+      return true;
+    case sim_control_t::COMMAND_STEP:
+      if (msg.nsteps <= 0) {
+        ++rejected_controls_;
+        if (why) *why = "STEP needs nsteps > 0";
+        return false;
+      }
+      paused_ = false;
+      step_frames_ = msg.nsteps;
+      return true;
+    default:
+      ++rejected_controls_;
+      if (why) *why = "unknown SIM_CONTROL command " + std::to_string(msg.command);
+      return false;
+  }
+}
+
+uint64_t Simulator::rejected_commands() const {
+  return arm_->counters().rejected + head_->counters().rejected + base_.counters().rejected + hand_.counters().rejected +
+         rejected_controls_;
+}
+
+uint64_t Simulator::watchdog_stops() const {
+  return arm_->counters().watchdog_stops + head_->counters().watchdog_stops + base_.counters().watchdog_stops;
+}
+
+int64_t Simulator::last_command_source_utime() const {
+  return std::max({arm_->last_source_utime(), head_->last_source_utime(), base_.last_source_utime(),
+                   hand_.last_source_utime()});
+}
+
+joint_state_t Simulator::robot_state() {
+  joint_state_t m;
+  m.utime = utime();
+  m.num_joints = static_cast<int32_t>(reported_.size());
+  m.name = reported_;
+  for (const auto& j : reported_) {
+    m.position.push_back(sensor_.read(j, world_->joint_position(j)));
+    m.velocity.push_back(world_->joint_velocity(j));
+    m.effort.push_back(world_->joint_effort(j));
+  }
+  const Eigen::Vector3d p = world_->base_pose(), v = world_->base_velocity();
+  for (int i = 0; i < 3; ++i) {
+    m.base_odometry[i] = p[i];
+    m.base_velocity[i] = v[i];
+  }
+  return m;
+}
+
+sim_truth_t Simulator::truth() const {
+  sim_truth_t t;
+  t.utime = utime();
+  t.frame_utime = last_frame_utime_;
+  t.wMo = to_pose(world_->box_pose());
+  t.wMh = to_pose(world_->link_pose("r_gripper"));
+  t.wMe = to_pose(world_->link_pose("r_wrist"));
+  t.wMm = to_pose(world_->link_pose("RHandPlate"));
+  t.wMc = to_pose(world_->link_pose(options_.camera_spec.link));
+  t.wMt = to_pose(world_->link_pose("torso"));
+  t.num_joints = static_cast<int32_t>(reported_.size());
+  t.name = reported_;
+  for (const auto& j : reported_) {
+    t.position.push_back(world_->joint_position(j));
+    t.velocity.push_back(world_->joint_velocity(j));
+    t.calibration_offset.push_back(sensor_.offset(j));
+  }
+  for (const Contact& c : world_->contacts()) {
+    if (c.body_a != "box" && c.body_b != "box") continue;
+    contact_t ct;
+    ct.body_a = c.body_a;
+    ct.body_b = c.body_b;
+    for (int i = 0; i < 3; ++i) {
+      ct.position[i] = c.position[i];
+      ct.normal[i] = c.normal[i];
+    }
+    ct.normal_force = c.normal_force;
+    t.contacts.push_back(ct);
+  }
+  t.ncontacts = static_cast<int32_t>(t.contacts.size());
+  return t;
+}
+
+sim_status_t Simulator::status() const {
+  sim_status_t s;
+  s.utime = utime();
+  s.run_mode = run_mode_;
+  s.paused = paused_;
+  s.seed = seed_;
+  s.episode = episode_;
+  s.frame = frame_;
+  s.real_time_factor = rtf_;
+  s.grasp_outcome = static_cast<int8_t>(monitor_.outcome());
+  s.box_lift = monitor_.lift();
+  s.hold_time = monitor_.hold_time();
+  s.rejected_commands = static_cast<int64_t>(rejected_commands());
+  s.watchdog_stops = static_cast<int64_t>(watchdog_stops());
+  s.lockstep_timeouts = static_cast<int64_t>(lockstep_timeouts_);
+  s.message = message_;
+  return s;
+}
+
+void Simulator::capture() {
+  const int64_t t = utime();
+  image_t img;
+  if (renderer_) {
+    const Scenario& s = world_->scenario();
+    ImageEffects fx;
+    fx.exposure_gain = s.exposure_gain;
+    fx.blur_sigma = s.blur_sigma;
+    fx.noise_sigma = s.image_noise_sigma;
+    const cv::Mat bgr = renderer_->render(*world_, fx, image_rng_);
+    img = from_mat(bgr, options_.pixelformat, t, options_.jpeg_quality);
+  }
+  img.utime = t;
+  pending_.push_back({world_->time() + options_.latency, std::move(img)});
+}
+
+void Simulator::publish_frame() {
+  const Pending p = std::move(pending_.front());
+  pending_.erase(pending_.begin());
+  last_frame_utime_ = p.image.utime;
+  ++frame_;
+  if (renderer_ && out_.camera) {
+    camera_info_t info = info_;
+    info.utime = p.image.utime;
+    out_.camera(p.image, info);
+  }
+  if (out_.truth) out_.truth(truth());
+  if (out_.status) out_.status(status());
+}
+
+bool Simulator::step() {
+  const double dt = world_->dt();
+  // Capture at the frame instants (exact in steps: 1/240 s physics, 15 fps camera).
+  if (world_->time() + 1e-9 >= next_capture_) {
+    capture();
+    next_capture_ += 1.0 / options_.fps;
+  }
+  const Scenario& s = world_->scenario();
+  arm_->update(utime(), dt, s.velocity_lag);
+  head_->update(utime(), dt, s.velocity_lag);
+  base_.update(utime(), dt, s.velocity_lag);
+  for (const auto& [j, v] : arm_->velocities()) world_->set_joint_velocity(j, v);
+  for (const auto& [j, v] : head_->velocities()) world_->set_joint_velocity(j, v);
+  const double* bv = base_.velocity();
+  world_->set_base_velocity(bv[0], bv[1], bv[2]);
+  world_->set_hand_target(hand_.target());
+  world_->step();
+  ++step_index_;
+  const Eigen::Isometry3d wMo = world_->box_pose();
+  const double tx = wMo.translation().x(), ty = wMo.translation().y();
+  const bool over_table = tx > s.table_near_x && tx < s.table_near_x + s.table_depth && std::abs(ty) < s.table_width / 2;
+  monitor_.update(wMo, s.box_size[2], s.table_height, over_table, dt);
+  if (step_index_ % steps_per_state_ == 0 && out_.robot_state) out_.robot_state(robot_state());
+  bool published = false;
+  while (!pending_.empty() && pending_.front().publish_at <= world_->time() + 1e-9) {
+    publish_frame();
+    published = true;
+  }
+  return published;
+}
+
+int64_t Simulator::advance_frame() {
+  for (int guard = 0; guard < 100000; ++guard)
+    if (step()) return last_frame_utime_;
+  return last_frame_utime_;
+}
+
+}  // namespace vsgrasp::sim
