@@ -47,3 +47,7 @@ target_compile_definitions(test_java_jar PRIVATE
 
 vsgrasp_add_test(test_robot_model SOURCES test_robot_model.cpp LIBS vsgrasp_robot_model)
 vsgrasp_add_test(test_sim_physics SOURCES test_sim_physics.cpp LIBS vsgrasp_sim_physics TIMEOUT 300)
+vsgrasp_add_test(test_sim_render SOURCES test_sim_render.cpp LIBS vsgrasp_sim_app)
+vsgrasp_add_test(test_simulator SOURCES test_simulator.cpp LIBS vsgrasp_sim_app TIMEOUT 300)
+vsgrasp_add_test(test_sim_process SOURCES test_sim_process.cpp TIMEOUT 300)
+add_dependencies(test_sim_process vsgrasp-sim)

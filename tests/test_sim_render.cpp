@@ -1,0 +1,128 @@
+// Rendering geometry against the pinhole model: a 3D point projects within
+// 0.5 px of where the published intrinsics (and distortion) put it.
+#include <gtest/gtest.h>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "sim_fixtures.hpp"
+#include "vsgrasp/sim/camera_effects.hpp"
+#include "vsgrasp/sim/gl_renderer.hpp"
+#include "vsgrasp/sim/scene_renderer.hpp"
+#include "vsgrasp/sim/sim_world.hpp"
+#include "vsgrasp/sim/simulator.hpp"
+
+using namespace vsgrasp;
+using namespace vsgrasp::sim;
+
+namespace {
+
+// Intensity-weighted centroid of the bright pixels.
+cv::Point2d centroid(const cv::Mat& bgr) {
+  cv::Mat g;
+  cv::cvtColor(bgr, g, cv::COLOR_BGR2GRAY);
+  const cv::Moments m = cv::moments(g, false);
+  return {m.m10 / m.m00, m.m01 / m.m00};
+}
+
+// A small white square facing the camera at optical-frame point p, on black.
+cv::Mat render_dot(GlRenderer& gl, int quad, const PinholeCamera& cam, const Eigen::Vector3d& p, double side) {
+  gl.set_background(Eigen::Vector3f(0, 0, 0));
+  gl.set_camera(cam, Eigen::Isometry3d::Identity());
+  gl.set_light(Eigen::Vector3d(0, 0, -1), 1.0);
+  DrawItem d;
+  d.mesh = quad;
+  d.world_M_mesh.translation() = p;
+  d.scale = Eigen::Vector3d(side, side, 1);
+  d.material.color = Eigen::Vector4f(1, 1, 1, 1);
+  d.material.ambient = 1.0f;
+  d.material.specular = 0.0f;
+  return gl.render({d});
+}
+
+}  // namespace
+
+TEST(SimRender, PinholeProjectionWithinHalfAPixel) {
+  const CameraSpec spec = pepper_camera(false);
+  const PinholeCamera& cam = spec.pinhole;
+  GlRenderer gl(cam.width, cam.height, 16);  // multisampled: coverage-weighted edges
+  const int quad = gl.add_mesh(make_quad_mesh());
+  double worst = 0;
+  for (const auto& uv : std::vector<cv::Point2d>{{320, 240}, {40, 30}, {600, 40}, {50, 450}, {610, 455}, {123.3, 377.7}}) {
+    const double z = 0.6;
+    const Eigen::Vector3d p((uv.x - cam.cx) / cam.fx * z, (uv.y - cam.cy) / cam.fy * z, z);
+    const cv::Point2d c = centroid(render_dot(gl, quad, cam, p, 0.006));
+    const double err = cv::norm(c - uv);
+    worst = std::max(worst, err);
+    EXPECT_LT(err, 0.5) << "at " << uv << " rendered at " << c;
+  }
+  std::printf("pinhole projection: worst error %.3f px\n", worst);
+}
+
+TEST(SimRender, DistortedProjectionMatchesPlumbBob) {
+  const CameraSpec spec = pepper_camera(true);
+  LensDistortion lens(spec.pinhole, spec.distortion);
+  ASSERT_TRUE(lens.enabled());
+  const PinholeCamera& rc = lens.render_camera();
+  GlRenderer gl(rc.width, rc.height, 16);
+  const int quad = gl.add_mesh(make_quad_mesh());
+  const cv::Mat K = (cv::Mat_<double>(3, 3) << spec.pinhole.fx, 0, spec.pinhole.cx, 0, spec.pinhole.fy, spec.pinhole.cy, 0, 0, 1);
+  double worst = 0;
+  for (const auto& xy : std::vector<cv::Point2d>{{0.0, 0.0}, {-0.45, -0.33}, {0.42, 0.35}, {0.4, -0.3}, {-0.2, 0.25}}) {
+    const double z = 0.5;
+    const Eigen::Vector3d p(xy.x * z, xy.y * z, z);
+    std::vector<cv::Point2d> img;
+    cv::projectPoints(std::vector<cv::Point3d>{{p.x(), p.y(), p.z()}}, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K,
+                      cv::Mat(spec.distortion), img);
+    const cv::Mat out = lens.apply(render_dot(gl, quad, rc, p, 0.004));
+    const double err = cv::norm(centroid(out) - img[0]);
+    worst = std::max(worst, err);
+    EXPECT_LT(err, 0.5) << "at " << xy << ": expected " << img[0] << " got " << centroid(out);
+  }
+  std::printf("distorted projection: worst error %.3f px\n", worst);
+}
+
+TEST(SimRender, CameraSeesTheBoxWhereTheTruthPutsIt) {
+  // The box's silhouette in the simulator's own image is centred where the
+  // pinhole model puts the box centre (a small box far away: centroid ~ centre).
+  Scenario s;
+  s.image_noise_sigma = 0;
+  SimWorld world(test::pepper_model());
+  world.reset(s);
+  const CameraSpec spec = pepper_camera(false);
+  SceneRenderer r(test::pepper_model(), test::source_path("models/box_texture.png"),
+                  load_hand_plate_layout(test::source_path("models/hand_plate.yaml")), spec, 1);
+  // Look straight at the box from 0.5 m, camera z along world x.
+  Eigen::Isometry3d wMc = Eigen::Isometry3d::Identity();
+  wMc.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // x right = -y world, y down = -z world, z = +x world
+  const Eigen::Vector3d box = world.box_pose().translation();
+  wMc.translation() = box - Eigen::Vector3d(0.5, 0, 0);
+  const cv::Mat with_box = r.render_pinhole(world, wMc);
+  // The same view without the box: move the camera so the box is behind it.
+  Scenario moved = s;
+  moved.box_y = 0.4;
+  world.reset(moved);
+  const cv::Mat without = r.render_pinhole(world, wMc);
+  cv::Mat diff;
+  cv::absdiff(with_box, without, diff);
+  cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+  cv::Mat mask = diff > 8;
+  const cv::Moments m = cv::moments(mask, true);
+  ASSERT_GT(m.m00, 100);
+  const cv::Point2d c(m.m10 / m.m00, m.m01 / m.m00);
+  EXPECT_NEAR(c.x, spec.pinhole.cx, 0.5);
+  EXPECT_NEAR(c.y, spec.pinhole.cy, 0.5);
+  // Its width: 0.043 m at 0.5 - 0.0215 m (front face).
+  cv::Rect bb = cv::boundingRect(mask);
+  EXPECT_NEAR(bb.width, spec.pinhole.fx * 0.043 / (0.5 - 0.0215), 2.0);
+}
+
+TEST(SimRender, MissingTextureIsAClearError) {
+  try {
+    SceneRenderer r(test::pepper_model(), "/nonexistent/box_texture.png",
+                    load_hand_plate_layout(test::source_path("models/hand_plate.yaml")), pepper_camera(false), 1);
+    FAIL() << "no error";
+  } catch (const RenderError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/box_texture.png"), std::string::npos);
+  }
+}

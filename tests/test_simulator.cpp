@@ -1,0 +1,214 @@
+// The simulator library (no LCM): actuation limits, watchdog, rejection of
+// bad commands, determinism, inaccurate joint sensing, the grasp criterion.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "sim_fixtures.hpp"
+#include "vsgrasp/sim/simulator.hpp"
+
+using namespace vsgrasp;
+using namespace vsgrasp::sim;
+
+namespace {
+SimulatorOptions options(bool camera) {
+  SimulatorOptions o;
+  o.urdf = test::source_path("models/pepper.urdf");
+  o.box_texture = test::source_path("models/box_texture.png");
+  o.plate_layout = test::source_path("models/hand_plate.yaml");
+  o.camera = camera;
+  o.camera_spec = pepper_camera(true);
+  return o;
+}
+joint_command_t arm_command(const std::map<std::string, double>& v, int64_t source = 0) {
+  joint_command_t c;
+  c.utime = source;
+  c.source_utime = source;
+  for (const auto& [n, x] : v) {
+    c.name.push_back(n);
+    c.velocity.push_back(x);
+  }
+  c.num_joints = static_cast<int32_t>(c.name.size());
+  return c;
+}
+void run(Simulator& sim, double seconds) {
+  for (int i = 0; i < static_cast<int>(seconds / sim.world().dt()); ++i) sim.step();
+}
+}  // namespace
+
+TEST(Simulator, VelocityAndAccelerationLimitsAreRespected) {
+  Simulator sim(options(false), {});
+  const double vmax = sim.world().model().joint("RWristYaw").max_velocity;
+  double peak = 0, first = 0;
+  for (int i = 0; i < 60; ++i) {
+    sim.on_arm_command(arm_command({{"RWristYaw", 100.0}}, sim.utime()));  // far above the limit
+    sim.step();
+    const double v = std::abs(sim.world().joint_velocity("RWristYaw"));
+    if (i == 0) first = v;
+    peak = std::max(peak, v);
+  }
+  EXPECT_LE(peak, vmax * 1.05);
+  EXPECT_LT(first, 0.2);  // 12 rad/s^2: one step cannot reach full speed
+  // Base: 5 m/s asked, 0.55 m/s is Pepper's limit.
+  base_command_t b;
+  b.vx = 5;
+  b.vy = 0;
+  b.wz = 0;
+  b.source_utime = 0;
+  for (int i = 0; i < 480; ++i) {
+    b.utime = sim.utime();
+    sim.on_base_command(b);
+    sim.step();
+  }
+  EXPECT_NEAR(sim.world().base_velocity().x(), 0.55, 0.02);
+}
+
+TEST(Simulator, WatchdogStopsTheArm) {
+  Simulator sim(options(false), {});
+  const double q0 = sim.world().joint_position("RElbowRoll");
+  sim.on_arm_command(arm_command({{"RElbowRoll", 0.5}}, sim.utime()));
+  run(sim, 0.15);
+  EXPECT_GT(sim.world().joint_velocity("RElbowRoll"), 0.3);  // moving under a fresh command
+  run(sim, 0.45);
+  EXPECT_LT(std::abs(sim.world().joint_velocity("RElbowRoll")), 0.02);  // stale: stopped
+  EXPECT_EQ(sim.watchdog_stops(), 1u);
+  const double moved = sim.world().joint_position("RElbowRoll") - q0;
+  EXPECT_GT(moved, 0.05);
+  EXPECT_LT(moved, 0.14);  // about 0.5 rad/s for 0.2 s, plus the ramps
+}
+
+TEST(Simulator, BadCommandsAreRejectedWholeAndTheRobotHolds) {
+  Simulator sim(options(false), {});
+  const double q0 = sim.world().joint_position("RShoulderPitch");
+  auto unknown = arm_command({{"RShoulderPitch", 0.5}, {"LElbowRoll", 0.1}});
+  auto nan = arm_command({{"RShoulderPitch", std::numeric_limits<double>::quiet_NaN()}});
+  auto inf = arm_command({{"RShoulderPitch", std::numeric_limits<double>::infinity()}});
+  auto wrong = arm_command({{"RShoulderPitch", 0.5}, {"RElbowRoll", 0.5}});
+  wrong.velocity.pop_back();
+  auto twice = arm_command({{"RShoulderPitch", 0.5}});
+  twice.name.push_back("RShoulderPitch");
+  twice.velocity.push_back(0.5);
+  twice.num_joints = 2;
+  for (const auto& c : {unknown, nan, inf, wrong, twice}) EXPECT_FALSE(sim.on_arm_command(c));
+  base_command_t b{};
+  b.vx = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(sim.on_base_command(b));
+  hand_command_t h{};
+  h.mode = 9;
+  EXPECT_FALSE(sim.on_hand_command(h));
+  EXPECT_EQ(sim.rejected_commands(), 7u);
+  run(sim, 0.5);
+  EXPECT_NEAR(sim.world().joint_position("RShoulderPitch"), q0, 1e-3);
+  EXPECT_LT(sim.world().base_velocity().norm(), 1e-9);
+}
+
+TEST(Simulator, SameSeedSameCommandsSameTruth) {
+  auto trace = [] {
+    Simulator sim(options(true), {});
+    sim_control_t c;
+    c.command = sim_control_t::COMMAND_RESET;
+    c.seed = 1234;
+    c.scenario = unset_scenario_message(true);
+    EXPECT_TRUE(sim.on_control(c));
+    std::vector<double> out;
+    for (int f = 0; f < 30; ++f) {
+      const int64_t t = sim.advance_frame();
+      sim.on_arm_command(arm_command({{"RShoulderPitch", -0.3 * std::sin(f * 0.2)}, {"RElbowRoll", 0.2}}, t));
+      const sim_truth_t tr = sim.truth();
+      for (double v : tr.wMh.translation) out.push_back(v);
+      for (double v : tr.wMo.translation) out.push_back(v);
+      const joint_state_t js = sim.robot_state();
+      out.insert(out.end(), js.position.begin(), js.position.end());
+    }
+    return out;
+  };
+  const auto a = trace(), b = trace();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "diverged at " << i;
+}
+
+TEST(Simulator, ReportedJointsMissTheTrueHandByCentimetres) {
+  // Nominal model + reported joints vs the true hand, arm stretched out.
+  Simulator sim(options(false), {});
+  const RobotModel& m = *test::pepper_model();
+  const KinematicChain arm = m.chain("torso", "r_gripper");
+  std::vector<double> errors;
+  for (int seed = 1; seed <= 20; ++seed) {
+    sim_control_t c;
+    c.command = sim_control_t::COMMAND_RESET;
+    c.seed = seed;
+    c.scenario = unset_scenario_message(false);
+    c.scenario.num_start_joints = 5;
+    c.scenario.start_joint_name = arm.joint_names();
+    c.scenario.start_joint_position = {0.2, -0.3, 0.5, 0.05, 0.0};  // nearly straight, forward
+    ASSERT_TRUE(sim.on_control(c));
+    run(sim, 0.05);
+    const joint_state_t js = sim.robot_state();
+    Eigen::VectorXd q(5);
+    for (int i = 0; i < 5; ++i) q[i] = js.position[static_cast<std::size_t>(i)];
+    const Eigen::Isometry3d wMt = sim.world().link_pose("torso");
+    const Eigen::Vector3d nominal = (wMt * arm.fk(q)).translation();
+    const Eigen::Vector3d truth = sim.world().link_pose("r_gripper").translation();
+    errors.push_back((nominal - truth).norm());
+  }
+  double mean = 0, mx = 0;
+  for (double e : errors) {
+    mean += e / errors.size();
+    mx = std::max(mx, e);
+  }
+  std::printf("nominal model + reported joints vs true hand at full reach, 20 seeds, sigma 2 deg: mean %.1f mm, max %.1f mm\n",
+              mean * 1000, mx * 1000);
+  EXPECT_GT(mean, 0.01);  // centimetres
+  EXPECT_LT(mean, 0.06);
+}
+
+TEST(Simulator, GraspCriterionLiftedFiveCentimetresHeldTwoSeconds) {
+  // The default lab: the robot placed so that the box is 0.28 m ahead and
+  // 0.22 m to the right of its torso, the hand over the box.
+  Scenario s;
+  s.robot_x = s.box_x - 0.28;
+  s.robot_y = s.box_y + 0.22;
+  double yaw = 0;
+  s.start_joints = test::grasp_pose_over_box(s, 0.28, -0.22, &yaw, 0.0);
+  s.start_joints["RHand"] = 1.0;
+  s.box_yaw = yaw;
+  Simulator sim(options(false), {});
+  sim_control_t c;
+  c.command = sim_control_t::COMMAND_RESET;
+  c.seed = 3;
+  c.scenario = scenario_to_message(s);
+  ASSERT_TRUE(sim.on_control(c));
+  hand_command_t close{};
+  close.mode = hand_command_t::MODE_CLOSE;
+  sim.on_hand_command(close);
+  run(sim, 1.5);
+  EXPECT_EQ(sim.outcome(), GraspMonitor::Outcome::None);
+  for (int i = 0; i < static_cast<int>(0.8 / sim.world().dt()); ++i) {
+    if (i % 10 == 0) sim.on_arm_command(arm_command({{"RShoulderPitch", -0.25}}, sim.utime()));
+    sim.step();
+  }
+  sim.on_arm_command(arm_command({}, sim.utime()));
+  run(sim, 1.0);
+  EXPECT_EQ(sim.outcome(), GraspMonitor::Outcome::Lifting);
+  run(sim, 1.2);
+  EXPECT_EQ(sim.outcome(), GraspMonitor::Outcome::Success);
+  EXPECT_GE(sim.status().box_lift, 0.05);
+}
+
+TEST(Simulator, InvalidResetIsRefusedAndTheWorldKept) {
+  Simulator sim(options(false), {});
+  sim_control_t c;
+  c.command = sim_control_t::COMMAND_RESET;
+  c.seed = 1;
+  c.scenario = unset_scenario_message(false);
+  c.scenario.box_mass = -1;
+  std::string why;
+  EXPECT_FALSE(sim.on_control(c, &why));
+  EXPECT_NE(why.find("mass"), std::string::npos);
+  c.scenario = unset_scenario_message(false);
+  c.scenario.box_xy_yaw[0] = 5.0;  // not on the table
+  EXPECT_FALSE(sim.on_control(c, &why));
+  c.command = 42;
+  EXPECT_FALSE(sim.on_control(c, &why));
+}
