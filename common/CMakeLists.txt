@@ -10,7 +10,8 @@ add_library(vsgrasp_common
   src/camera_model.cpp
   src/config.cpp
   src/cli.cpp
-  src/hand_plate_layout.cpp)
+  src/hand_plate_layout.cpp
+  src/calibration_file.cpp)
 target_include_directories(vsgrasp_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(vsgrasp_common SYSTEM PUBLIC ${VISP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(vsgrasp_common PUBLIC

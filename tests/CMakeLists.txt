@@ -51,3 +51,5 @@ vsgrasp_add_test(test_sim_render SOURCES test_sim_render.cpp LIBS vsgrasp_sim_ap
 vsgrasp_add_test(test_simulator SOURCES test_simulator.cpp LIBS vsgrasp_sim_app TIMEOUT 300)
 vsgrasp_add_test(test_sim_process SOURCES test_sim_process.cpp TIMEOUT 300)
 add_dependencies(test_sim_process vsgrasp-sim)
+vsgrasp_add_test(test_camera_process SOURCES test_camera_process.cpp LIBS vsgrasp_camera)
+add_dependencies(test_camera_process vsgrasp-camera)
