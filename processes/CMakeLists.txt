@@ -1,1 +1,2 @@
 add_subdirectory(camera)
+add_subdirectory(hand_tracker)

@@ -1,0 +1,10 @@
+add_library(vsgrasp_hand_tracker
+  src/roundel_detector.cpp
+  src/plate_pose.cpp
+  src/plate_detector.cpp
+  src/roundel_plate_detector.cpp
+  src/qr_plate_detector.cpp
+  src/dot2_plate_detector.cpp
+  src/hand_tracker.cpp)
+target_include_directories(vsgrasp_hand_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vsgrasp_hand_tracker PUBLIC vsgrasp_common ${OpenCV_LIBS} ${VISP_LIBRARIES})

@@ -1,0 +1,212 @@
+#include "vsgrasp/hand_tracker/roundel_detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vsgrasp::hand {
+
+RoundelDetector::RoundelDetector(const RoundelParams& p) : params_(p), threshold_(p.initial_threshold) {}
+
+RoundelDetector::Segment RoundelDetector::fill(int start, bool want_black, uint32_t id, long cap, const cv::Rect& bounds) {
+  Segment s;
+  s.x0 = s.x1 = start % width_;
+  s.y0 = s.y1 = start / width_;
+  stack_.clear();
+  stack_.push_back(start);
+  mark_[static_cast<std::size_t>(start)] = id;
+  while (!stack_.empty()) {
+    const int idx = stack_.back();
+    stack_.pop_back();
+    const int x = idx % width_, y = idx / width_;
+    const double I = data_[idx];
+    ++s.n;
+    s.sx += x;
+    s.sy += y;
+    s.sxx += static_cast<double>(x) * x;
+    s.syy += static_cast<double>(y) * y;
+    s.sxy += static_cast<double>(x) * y;
+    s.si += I;
+    s.x0 = std::min(s.x0, x);
+    s.x1 = std::max(s.x1, x);
+    s.y0 = std::min(s.y0, y);
+    s.y1 = std::max(s.y1, y);
+    if (x == 0 || y == 0 || x == width_ - 1 || y == height_ - 1) s.clipped = true;
+    if (cap > 0 && s.n > cap) s.clipped = true;  // keep filling (so it is seen once) but it is not a candidate
+    const int nb[4] = {x > 0 ? idx - 1 : -1, x < width_ - 1 ? idx + 1 : -1, y > 0 ? idx - width_ : -1,
+                       y < height_ - 1 ? idx + width_ : -1};
+    for (int k : nb) {
+      if (k < 0 || mark_[static_cast<std::size_t>(k)] >= frame_base_) continue;
+      const int kx = k % width_, ky = k / width_;
+      if (!bounds.contains(cv::Point(kx, ky))) {
+        s.clipped = true;
+        continue;
+      }
+      ++stats_.pixels_tested;
+      if (black(k) != want_black) continue;
+      mark_[static_cast<std::size_t>(k)] = id;
+      stack_.push_back(k);
+    }
+  }
+  ++stats_.segments;
+  return s;
+}
+
+bool RoundelDetector::test_candidate(int idx, Roundel* out) {
+  const cv::Rect image(0, 0, width_, height_);
+  const long max_ring = static_cast<long>(params_.max_ring_fraction * width_ * height_);
+  const Segment ring = fill(idx, true, next_id_++, max_ring, image);
+  if (ring.clipped || ring.n < params_.min_ring_pixels) return false;
+  const double cx = ring.sx / ring.n, cy = ring.sy / ring.n;
+  const int ci = static_cast<int>(std::lround(cy)) * width_ + static_cast<int>(std::lround(cx));
+  if (mark_[static_cast<std::size_t>(ci)] >= frame_base_) return false;  // centre already taken (part of the ring?)
+  ++stats_.pixels_tested;
+  if (black(ci)) return false;  // a filled blob, not a ring
+  // The disc must stay inside the ring's bounding box.
+  const cv::Rect box(ring.x0, ring.y0, ring.x1 - ring.x0 + 1, ring.y1 - ring.y0 + 1);
+  const Segment disc = fill(ci, false, next_id_++, ring.n * 4, box);
+  if (disc.clipped || disc.n < 3) return false;
+
+  // Concentricity.
+  const double dx = disc.sx / disc.n, dy = disc.sy / disc.n;
+  // Ellipse of the whole roundel (ring + disc) from the pixel covariance.
+  const double n = static_cast<double>(ring.n + disc.n);
+  const double mx = (ring.sx + disc.sx) / n, my = (ring.sy + disc.sy) / n;
+  const double cxx = (ring.sxx + disc.sxx) / n - mx * mx, cyy = (ring.syy + disc.syy) / n - my * my,
+               cxy = (ring.sxy + disc.sxy) / n - mx * my;
+  const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
+  const double disc_root = std::sqrt(std::max(0.0, tr * tr / 4 - det));
+  const double l1 = tr / 2 + disc_root, l2 = tr / 2 - disc_root;
+  if (l2 <= 0) return false;
+  // A uniform ellipse with semi-axes a, b has covariance eigenvalues a^2/4, b^2/4.
+  const double a = 2 * std::sqrt(l1), b = 2 * std::sqrt(l2);
+  const double centre_tol = 1.0 + params_.concentricity * b;
+  if (std::hypot(dx - cx, dy - cy) > centre_tol) return false;
+  // Roundness: the pixels fill the fitted ellipse.
+  const double area = M_PI * a * b;
+  const double rho2 = params_.inner_to_outer * params_.inner_to_outer;
+  const double fill_err = std::abs(n / area - 1.0);
+  if (fill_err > params_.roundness_tolerance) return false;
+  // Disc-to-ring ratio of the layout (thresholding blurs it: generous).
+  const double expected = rho2 / (1 - rho2), measured = static_cast<double>(disc.n) / ring.n;
+  const double ratio_err = std::abs(measured / expected - 1.0);
+  if (ratio_err > params_.ratio_tolerance) return false;
+
+  // Sub-pixel centre: the centroid of the ring's darkness, each pixel of a
+  // band around the fitted ellipse weighted by how black it is between the
+  // disc's white and the ring's black (anti-aliased edges count in part).
+  const double black_level = ring.si / ring.n, white_level = disc.si / disc.n;
+  double wx = mx, wy = my;
+  if (white_level - black_level > 10) {
+    const double ca = std::cos(0.5 * std::atan2(2 * cxy, cxx - cyy)), sa = std::sin(0.5 * std::atan2(2 * cxy, cxx - cyy));
+    const double ao = a + 1.5, bo = b + 1.5;
+    const int x0 = std::max(0, static_cast<int>(std::floor(mx - ao))), x1 = std::min(width_ - 1, static_cast<int>(std::ceil(mx + ao)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(my - ao))), y1 = std::min(height_ - 1, static_cast<int>(std::ceil(my + ao)));
+    double sw = 0, swx = 0, swy = 0;
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const double ex = (x - mx) * ca + (y - my) * sa, ey = -(x - mx) * sa + (y - my) * ca;
+        if ((ex * ex) / (ao * ao) + (ey * ey) / (bo * bo) > 1.0) continue;
+        const double w = std::clamp((white_level - data_[y * width_ + x]) / (white_level - black_level), 0.0, 1.0);
+        sw += w;
+        swx += w * x;
+        swy += w * y;
+      }
+    if (sw > 0) {
+      wx = swx / sw;
+      wy = swy / sw;
+    }
+  }
+  out->u = wx;
+  out->v = wy;
+  out->semi_major = a;
+  out->semi_minor = b;
+  out->angle = 0.5 * std::atan2(2 * cxy, cxx - cyy);
+  out->ring_pixels = static_cast<int>(ring.n);
+  out->disc_pixels = static_cast<int>(disc.n);
+  out->black = black_level;
+  out->white = white_level;
+  out->score = std::max(0.0, 1.0 - fill_err - 0.3 * ratio_err);
+  return true;
+}
+
+void RoundelDetector::scan(const cv::Rect& area, std::size_t wanted, std::vector<Roundel>& found) {
+  for (int y = area.y; y < area.y + area.height; ++y) {
+    const int row = y * width_;
+    for (int x = area.x; x < area.x + area.width; ++x) {
+      const int idx = row + x;
+      if (mark_[static_cast<std::size_t>(idx)] >= frame_base_) continue;
+      ++stats_.pixels_tested;
+      if (!black(idx)) continue;
+      Roundel r;
+      if (test_candidate(idx, &r)) {
+        found.push_back(r);
+        if (found.size() >= wanted) return;
+      }
+    }
+  }
+}
+
+std::vector<Roundel> RoundelDetector::detect(const cv::Mat& gray, std::size_t wanted, const std::vector<cv::Point2d>& hints,
+                                             bool full_search_if_missing) {
+  CV_Assert(gray.type() == CV_8UC1 && gray.isContinuous());
+  stats_ = DetectorStats();
+  data_ = gray.data;
+  if (gray.cols != width_ || gray.rows != height_) {
+    width_ = gray.cols;
+    height_ = gray.rows;
+    mark_.assign(static_cast<std::size_t>(width_) * height_, 0);
+    next_id_ = frame_base_ = 1;
+  }
+  if (next_id_ > 0xF0000000u) {  // ids about to wrap: clear once in a long while
+    std::fill(mark_.begin(), mark_.end(), 0);
+    next_id_ = 1;
+  }
+  frame_base_ = next_id_;  // everything marked before is from older frames
+  std::vector<Roundel> found;
+  const cv::Rect image(0, 0, width_, height_);
+  // Tracking: windows around the last centres, sized by the last roundel size.
+  for (const auto& h : hints) {
+    if (found.size() >= wanted) break;
+    const double half = std::max(12.0, params_.window_scale * last_diameter_);
+    const cv::Rect win = cv::Rect(static_cast<int>(h.x - half), static_cast<int>(h.y - half), static_cast<int>(2 * half),
+                                  static_cast<int>(2 * half)) & image;
+    // Start at the hint's row, then the rest of the window.
+    const int hy = std::clamp(static_cast<int>(std::lround(h.y)), win.y, win.y + win.height - 1);
+    std::size_t before = found.size();
+    scan(cv::Rect(win.x, hy, win.width, win.y + win.height - hy), before + 1, found);
+    if (found.size() == before) scan(cv::Rect(win.x, win.y, win.width, hy - win.y), before + 1, found);
+  }
+  if (found.size() < wanted && (hints.empty() || full_search_if_missing)) {
+    stats_.full_search = true;
+    // The whole image; what is left of a candidate search costs nothing twice.
+    scan(image, wanted + 8, found);  // a few spare candidates for identification
+  }
+  std::sort(found.begin(), found.end(), [](const Roundel& a, const Roundel& b) { return a.score > b.score; });
+  return found;
+}
+
+void RoundelDetector::feedback(bool success, const std::vector<Roundel>& used) {
+  if (success && !used.empty()) {
+    double level = 0;
+    double d = 0;
+    for (const auto& r : used) {
+      level += (r.black + r.white) / 2;
+      d = std::max(d, 2 * r.semi_major);
+    }
+    last_diameter_ = d;
+    threshold_ = std::clamp(static_cast<int>(std::lround(level / used.size())), 16, 240);
+    failures_ = 0;
+    return;
+  }
+  // Binary subdivision of the grey range: 128, 64, 192, 32, 96, 160, 224, ...
+  ++failures_;
+  int k = failures_, level = 1;
+  while (k >= level) {
+    k -= level;
+    level *= 2;
+  }
+  const int step = 256 / (2 * level);
+  threshold_ = std::clamp(step * (2 * k + 1), 8, 248);
+}
+
+}  // namespace vsgrasp::hand

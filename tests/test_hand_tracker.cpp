@@ -1,0 +1,155 @@
+// The roundel hand tracker on synthetic images of known geometry.
+#include <gtest/gtest.h>
+
+#include "plate_synth.hpp"
+#include "support/test_support.hpp"
+#include "vsgrasp/common/camera_model.hpp"
+#include "vsgrasp/common/image_convert.hpp"
+#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/hand_tracker/hand_tracker.hpp"
+#include "vsgrasp/hand_tracker/plate_pose.hpp"
+#include "vsgrasp/hand_tracker/roundel_detector.hpp"
+#include "vsgrasp/hand_tracker/roundel_plate_detector.hpp"
+
+using namespace vsgrasp;
+using namespace vsgrasp::hand;
+using namespace vsgrasp::test;
+
+namespace {
+const HandPlateLayout& layout() {
+  static HandPlateLayout L = load_hand_plate_layout(source_path("models/hand_plate.yaml"));
+  return L;
+}
+camera_info_t pinhole() {
+  const SynthCamera c;
+  return make_camera_info(c.width, c.height, c.fx, c.fy, c.cx, c.cy);
+}
+std::vector<cv::Point2d> projected_centres(const vpHomogeneousMatrix& cMm) {
+  PlatePoseEstimator e;
+  e.set_camera(pinhole());
+  std::vector<Eigen::Vector3d> o;
+  for (std::size_t i = 0; i < 4; ++i) o.push_back(layout().centre3(i));
+  return e.project(o, cMm);
+}
+vpHomogeneousMatrix cMh_of(const tracked_pose_t& m) { return to_vp(m.pose); }
+vpHomogeneousMatrix true_cMh(const vpHomogeneousMatrix& cMm) { return cMm * to_vp(to_pose(layout().mMh)); }
+}  // namespace
+
+TEST(RoundelDetector, CentresToATenthOfAPixel) {
+  RoundelParams p;
+  p.inner_to_outer = layout().inner_diameter / layout().outer_diameter;
+  double worst = 0;
+  for (double tilt : {0.0, 0.5}) {
+    RoundelDetector det(p);
+    const vpHomogeneousMatrix cMm = plate_facing(0.02, -0.01, 0.4, tilt, 0.3);
+    const cv::Mat img = render_plate(layout(), cMm, SynthCamera());
+    const auto found = det.detect(img, 4);
+    ASSERT_EQ(found.size(), 4u) << "tilt " << tilt;
+    for (const auto& c : projected_centres(cMm)) {
+      double best = 1e9;
+      for (const auto& r : found) best = std::min(best, std::hypot(r.u - c.x, r.v - c.y));
+      worst = std::max(worst, best);
+      EXPECT_LT(best, 0.1) << "tilt " << tilt;
+    }
+  }
+  std::printf("roundel centres: worst error %.3f px\n", worst);
+}
+
+TEST(HandTracker, PoseToOneMillimetreAndHalfADegreeAt40cm) {
+  double worst_t = 0, worst_r = 0;
+  for (double tilt : {0.0, 0.3, 0.6, 0.9}) {
+    HandTracker tr(layout());
+    tr.set_camera(pinhole());
+    const vpHomogeneousMatrix cMm = plate_facing(0.03, 0.02, 0.4, tilt, -0.4);
+    const tracked_pose_t m = tr.process(render_plate(layout(), cMm, SynthCamera()), 7);
+    ASSERT_EQ(m.status, tracked_pose_t::STATUS_TRACKING) << m.reason << " tilt " << tilt;
+    EXPECT_EQ(m.source_utime, 7);
+    EXPECT_EQ(m.nmarkers, 4);
+    const double dt = translation_distance(cMh_of(m), true_cMh(cMm)), dr = rotation_distance(cMh_of(m), true_cMh(cMm));
+    worst_t = std::max(worst_t, dt);
+    worst_r = std::max(worst_r, dr);
+    EXPECT_LT(dt, 0.001) << "tilt " << tilt;
+    EXPECT_LT(dr, 0.5 * M_PI / 180) << "tilt " << tilt;
+    EXPECT_LT(m.reprojection_error, 0.3);
+  }
+  std::printf("hand pose at 0.4 m, tilt 0..52 deg: worst %.2f mm, %.3f deg\n", worst_t * 1000, worst_r * 180 / M_PI);
+}
+
+TEST(HandTracker, IdentifiesTheFourMarkersUnderAFullTurnOfThePlate) {
+  for (int deg = 0; deg < 360; deg += 15) {
+    HandTracker tr(layout());  // fresh: identification from scratch every time
+    tr.set_camera(pinhole());
+    const vpHomogeneousMatrix cMm = plate_facing(0.0, 0.0, 0.35, 0.35, deg * M_PI / 180);
+    const tracked_pose_t m = tr.process(render_plate(layout(), cMm, SynthCamera()), deg);
+    ASSERT_EQ(m.status, tracked_pose_t::STATUS_TRACKING) << m.reason << " at " << deg << " deg";
+    EXPECT_LT(rotation_distance(cMh_of(m), true_cMh(cMm)), 0.02) << "wrong identification at " << deg << " deg";
+    const auto expect = projected_centres(cMm);
+    for (int i = 0; i < 4; ++i)
+      EXPECT_LT(std::hypot(m.markers[static_cast<std::size_t>(i)].u - expect[static_cast<std::size_t>(i)].x,
+                           m.markers[static_cast<std::size_t>(i)].v - expect[static_cast<std::size_t>(i)].y), 0.5)
+          << "marker " << i << " at " << deg << " deg";
+  }
+}
+
+TEST(HandTracker, TracksAMovingPlateAndRecoversAfterItLeaves) {
+  HandTracker tr(layout());
+  tr.set_camera(pinhole());
+  const auto& det = static_cast<const RoundelPlateDetector&>(tr.detector());
+  int tracked = 0, local = 0;
+  for (int f = 0; f < 60; ++f) {
+    // Across the image, out of it on the right (frames 30..39), then back.
+    const double x = f < 30 ? -0.12 + 0.008 * f : f < 40 ? 0.5 : 0.1 - 0.006 * (f - 40);
+    const vpHomogeneousMatrix cMm = plate_facing(x, 0.02 * std::sin(f * 0.2), 0.45 + 0.002 * f, 0.3 + 0.01 * f, 0.05 * f);
+    const tracked_pose_t m = tr.process(render_plate(layout(), cMm, SynthCamera()), f);
+    if (f >= 30 && f < 40) {
+      EXPECT_EQ(m.status, tracked_pose_t::STATUS_LOST) << "frame " << f;
+      EXPECT_FALSE(m.reason.empty());
+      continue;
+    }
+    ASSERT_EQ(m.status, tracked_pose_t::STATUS_TRACKING) << m.reason << " frame " << f;
+    EXPECT_LT(translation_distance(cMh_of(m), true_cMh(cMm)), 0.002) << "frame " << f;
+    ++tracked;
+    if (f > 0 && f != 40 && !det.detector().stats().full_search) ++local;
+  }
+  EXPECT_EQ(tracked, 50);
+  EXPECT_GE(local, 45);  // tracking searched only around the last centres
+}
+
+TEST(HandTracker, BadInputsGiveLostWithAReason) {
+  HandTracker tr(layout());
+  const cv::Mat img = render_plate(layout(), plate_facing(0, 0, 0.4, 0.2, 0.1), SynthCamera());
+  tracked_pose_t m = tr.process(img, 1);
+  EXPECT_EQ(m.status, tracked_pose_t::STATUS_LOST);
+  EXPECT_NE(m.reason.find("calibration"), std::string::npos) << m.reason;
+
+  tr.set_camera(pinhole());
+  cv::Mat small;
+  cv::resize(img, small, cv::Size(320, 240));
+  m = tr.process(small, 2);
+  EXPECT_EQ(m.status, tracked_pose_t::STATUS_LOST);
+  EXPECT_NE(m.reason.find("320x240"), std::string::npos) << m.reason;
+
+  image_t msg = from_mat(img, image_t::PIXEL_FORMAT_GRAY, 3);
+  msg.data.resize(1000);
+  msg.size = 1000;
+  m = tr.process(msg);
+  EXPECT_EQ(m.status, tracked_pose_t::STATUS_LOST);
+  EXPECT_NE(m.reason.find("bad image"), std::string::npos) << m.reason;
+
+  // One roundel covered: 3 markers are not a pose.
+  cv::Mat occluded = img.clone();
+  const auto c = projected_centres(plate_facing(0, 0, 0.4, 0.2, 0.1));
+  cv::circle(occluded, cv::Point(static_cast<int>(c[2].x), static_cast<int>(c[2].y)), 14, cv::Scalar(110), cv::FILLED);
+  m = tr.process(occluded, 4);
+  EXPECT_EQ(m.status, tracked_pose_t::STATUS_LOST);
+  EXPECT_NE(m.reason.find("3 of 4"), std::string::npos) << m.reason;
+
+  // A plate whose layout is not the one the tracker knows: no consistent pose.
+  HandPlateLayout other = layout();
+  other.centres[3] = Eigen::Vector2d(-0.004, -0.017);
+  HandTracker wrong(other);
+  wrong.set_camera(pinhole());
+  m = wrong.process(img, 5);
+  EXPECT_EQ(m.status, tracked_pose_t::STATUS_LOST);
+  EXPECT_NE(m.reason.find("reprojection"), std::string::npos) << m.reason;
+}
