@@ -332,7 +332,7 @@
   </joint>
   <link name="RHandPlate">
     <visual>
-      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <origin xyz="0 0 -0.0005" rpy="0 0 0"/>
       <geometry><box size="0.058 0.056 0.001"/></geometry>
       <material name="vsgrasp_hand_plate"/>
     </visual>
@@ -340,7 +340,7 @@
   <joint name="RHandPlateFixed" type="fixed">
     <parent link="r_wrist"/>
     <child link="RHandPlate"/>
-    <origin xyz="0.045 0 0.0135" rpy="0 0 0"/>
+    <origin xyz="0.045 0 0.014" rpy="0 0 0"/>
   </joint>
   <link name="r_gripper">
   </link>

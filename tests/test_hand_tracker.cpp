@@ -10,6 +10,7 @@
 #include "vsgrasp/hand_tracker/plate_pose.hpp"
 #include "vsgrasp/hand_tracker/roundel_detector.hpp"
 #include "vsgrasp/hand_tracker/roundel_plate_detector.hpp"
+#include "vsgrasp/robot_model/robot_model.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::hand;
@@ -152,4 +153,30 @@ TEST(HandTracker, BadInputsGiveLostWithAReason) {
   m = wrong.process(img, 5);
   EXPECT_EQ(m.status, tracked_pose_t::STATUS_LOST);
   EXPECT_NE(m.reason.find("reprojection"), std::string::npos) << m.reason;
+}
+
+TEST(HandTracker, QrAndDot2BaselinesFindAnEasyPlate) {
+  const vpHomogeneousMatrix cMm = plate_facing(0.01, 0.0, 0.3, 0.2, 0.4);
+  for (const std::string det : {"qr", "dot2"}) {
+    HandTrackerParams p;
+    p.detector = det;
+    HandTracker tr(layout(), p);
+    tr.set_camera(pinhole());
+    const tracked_pose_t m = tr.process(render_plate(layout(), cMm, SynthCamera(), det == "qr" ? "qr" : "roundel"), 1);
+    ASSERT_EQ(m.status, tracked_pose_t::STATUS_TRACKING) << det << ": " << m.reason;
+    EXPECT_EQ(m.detector, det);
+    const double dt = translation_distance(cMh_of(m), true_cMh(cMm)), dr = rotation_distance(cMh_of(m), true_cMh(cMm));
+    std::printf("%s at 0.3 m: %.2f mm, %.2f deg\n", det.c_str(), dt * 1000, dr * 180 / M_PI);
+    EXPECT_LT(dt, 0.005) << det;
+    EXPECT_LT(dr, 2 * M_PI / 180) << det;
+  }
+}
+
+TEST(HandPlateLayout, HandFrameMatchesTheUrdf) {
+  // mMh of the layout file is the URDF's RHandPlate -> r_gripper transform.
+  const auto model = RobotModel::load(source_path("models/pepper.urdf"));
+  const Eigen::Isometry3d wMm = model->fixed_transform("r_wrist", "RHandPlate"), wMh = model->fixed_transform("r_wrist", "r_gripper");
+  const Eigen::Isometry3d mMh = wMm.inverse() * wMh;
+  EXPECT_LT((mMh.translation() - layout().mMh.translation()).norm(), 1e-9);
+  EXPECT_LT((mMh.linear() - layout().mMh.linear()).norm(), 1e-9);
 }

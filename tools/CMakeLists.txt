@@ -1,1 +1,2 @@
 add_subdirectory(make_box_model)
+add_subdirectory(bench)

@@ -8,3 +8,6 @@ add_library(vsgrasp_hand_tracker
   src/hand_tracker.cpp)
 target_include_directories(vsgrasp_hand_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vsgrasp_hand_tracker PUBLIC vsgrasp_common ${OpenCV_LIBS} ${VISP_LIBRARIES})
+add_executable(vsgrasp-hand-tracker src/main.cpp)
+target_link_libraries(vsgrasp-hand-tracker PRIVATE vsgrasp_hand_tracker vsgrasp_camera)
+target_compile_definitions(vsgrasp-hand-tracker PRIVATE VSGRASP_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")

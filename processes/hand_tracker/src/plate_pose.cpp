@@ -65,8 +65,10 @@ PoseResult PlatePoseEstimator::estimate(const std::vector<Eigen::Vector3d>& obje
     }
     if (!std::isfinite(best)) return r;
   }
-  // Behind the camera, or not a number: no pose.
+  // Behind the camera, not a number, or the plate seen from its back (its
+  // markers are printed on the front): no pose.
   if (!(cMm[2][3] > 0) || !std::isfinite(cMm[0][3]) || !std::isfinite(cMm[1][3])) return r;
+  if (cMm[2][2] > 0) return r;
   const auto proj = project(object, cMm);
   double sum = 0;
   for (std::size_t i = 0; i < proj.size(); ++i) {

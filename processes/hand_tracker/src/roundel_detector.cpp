@@ -8,43 +8,67 @@ namespace vsgrasp::hand {
 RoundelDetector::RoundelDetector(const RoundelParams& p) : params_(p), threshold_(p.initial_threshold) {}
 
 RoundelDetector::Segment RoundelDetector::fill(int start, bool want_black, uint32_t id, long cap, const cv::Rect& bounds) {
+  // Scan-line flood fill: whole runs of a row at a time, their sums in closed
+  // form, so a large dark background costs a few nanoseconds per pixel.
   Segment s;
-  s.x0 = s.x1 = start % width_;
-  s.y0 = s.y1 = start / width_;
+  const int sx0 = start % width_, sy0 = start / width_;
+  s.x0 = s.x1 = sx0;
+  s.y0 = s.y1 = sy0;
+  const int bx0 = bounds.x, bx1 = bounds.x + bounds.width - 1, by0 = bounds.y, by1 = bounds.y + bounds.height - 1;
+  auto same = [&](int idx) { return mark_[static_cast<std::size_t>(idx)] < frame_base_ && black(idx) == want_black; };
   stack_.clear();
   stack_.push_back(start);
-  mark_[static_cast<std::size_t>(start)] = id;
   while (!stack_.empty()) {
-    const int idx = stack_.back();
+    const int seed = stack_.back();
     stack_.pop_back();
-    const int x = idx % width_, y = idx / width_;
-    const double I = data_[idx];
-    ++s.n;
-    s.sx += x;
-    s.sy += y;
-    s.sxx += static_cast<double>(x) * x;
-    s.syy += static_cast<double>(y) * y;
-    s.sxy += static_cast<double>(x) * y;
-    s.si += I;
-    s.x0 = std::min(s.x0, x);
-    s.x1 = std::max(s.x1, x);
+    if (!same(seed)) continue;
+    const int y = seed / width_, row = y * width_;
+    int xl = seed - row, xr = xl;
+    while (xl - 1 >= bx0 && same(row + xl - 1)) --xl;
+    while (xr + 1 <= bx1 && same(row + xr + 1)) ++xr;
+    // The run [xl, xr] of row y.
+    long isum = 0;
+    uint32_t* m = &mark_[static_cast<std::size_t>(row + xl)];
+    const uint8_t* d = data_ + row + xl;
+    for (int x = xl; x <= xr; ++x, ++m, ++d) {
+      *m = id;
+      isum += *d;
+    }
+    const double n = xr - xl + 1, sumx = 0.5 * (xl + xr) * n;
+    const double sumxx = (static_cast<double>(xr) * (xr + 1) * (2.0 * xr + 1) - static_cast<double>(xl - 1) * xl * (2.0 * xl - 1)) / 6.0;
+    s.n += static_cast<long>(n);
+    s.sx += sumx;
+    s.sy += n * y;
+    s.sxx += sumxx;
+    s.syy += n * y * static_cast<double>(y);
+    s.sxy += sumx * y;
+    s.si += static_cast<double>(isum);
+    stats_.pixels_tested += static_cast<long>(n) + 2;
+    s.x0 = std::min(s.x0, xl);
+    s.x1 = std::max(s.x1, xr);
     s.y0 = std::min(s.y0, y);
     s.y1 = std::max(s.y1, y);
-    if (x == 0 || y == 0 || x == width_ - 1 || y == height_ - 1) s.clipped = true;
-    if (cap > 0 && s.n > cap) s.clipped = true;  // keep filling (so it is seen once) but it is not a candidate
-    const int nb[4] = {x > 0 ? idx - 1 : -1, x < width_ - 1 ? idx + 1 : -1, y > 0 ? idx - width_ : -1,
-                       y < height_ - 1 ? idx + width_ : -1};
-    for (int k : nb) {
-      if (k < 0 || mark_[static_cast<std::size_t>(k)] >= frame_base_) continue;
-      const int kx = k % width_, ky = k / width_;
-      if (!bounds.contains(cv::Point(kx, ky))) {
-        s.clipped = true;
+    if (xl == 0 || xr == width_ - 1 || y == 0 || y == height_ - 1) s.clipped = true;
+    if ((xl == bx0 && xl > 0 && same(row + xl - 1)) || (xr == bx1 && xr < width_ - 1 && same(row + xr + 1))) s.clipped = true;
+    if (cap > 0 && s.n > cap) s.clipped = true;  // keep filling: it is seen once, but is no candidate
+    // Seeds in the rows above and below: one per run of matching pixels.
+    for (int ny : {y - 1, y + 1}) {
+      if (ny < 0 || ny >= height_) continue;
+      if (ny < by0 || ny > by1) {
+        for (int x = xl; x <= xr; ++x)
+          if (same(ny * width_ + x)) {
+            s.clipped = true;
+            break;
+          }
         continue;
       }
-      ++stats_.pixels_tested;
-      if (black(k) != want_black) continue;
-      mark_[static_cast<std::size_t>(k)] = id;
-      stack_.push_back(k);
+      const int nrow = ny * width_;
+      bool in_run = false;
+      for (int x = std::max(bx0, xl - 1); x <= std::min(bx1, xr + 1); ++x) {
+        const bool ok = same(nrow + x);
+        if (ok && !in_run) stack_.push_back(nrow + x);
+        in_run = ok;
+      }
     }
   }
   ++stats_.segments;
@@ -64,7 +88,7 @@ bool RoundelDetector::test_candidate(int idx, Roundel* out) {
   // The disc must stay inside the ring's bounding box.
   const cv::Rect box(ring.x0, ring.y0, ring.x1 - ring.x0 + 1, ring.y1 - ring.y0 + 1);
   const Segment disc = fill(ci, false, next_id_++, ring.n * 4, box);
-  if (disc.clipped || disc.n < 3) return false;
+  if (disc.clipped || disc.n < 2) return false;
 
   // Concentricity.
   const double dx = disc.sx / disc.n, dy = disc.sy / disc.n;
@@ -88,8 +112,8 @@ bool RoundelDetector::test_candidate(int idx, Roundel* out) {
   if (fill_err > params_.roundness_tolerance) return false;
   // Disc-to-ring ratio of the layout (thresholding blurs it: generous).
   const double expected = rho2 / (1 - rho2), measured = static_cast<double>(disc.n) / ring.n;
-  const double ratio_err = std::abs(measured / expected - 1.0);
-  if (ratio_err > params_.ratio_tolerance) return false;
+  const double ratio = measured / expected, ratio_err = std::abs(std::log(ratio));
+  if (ratio < params_.ratio_min || ratio > params_.ratio_max) return false;
 
   // Sub-pixel centre: the centroid of the ring's darkness, each pixel of a
   // band around the fitted ellipse weighted by how black it is between the
@@ -164,25 +188,72 @@ std::vector<Roundel> RoundelDetector::detect(const cv::Mat& gray, std::size_t wa
   frame_base_ = next_id_;  // everything marked before is from older frames
   std::vector<Roundel> found;
   const cv::Rect image(0, 0, width_, height_);
-  // Tracking: windows around the last centres, sized by the last roundel size.
+  // Tracking: for each last centre not yet matched by a roundel found, scan a
+  // window around it starting at the centre itself (inside the white disc,
+  // so the ring is the first black met).
+  const double gate = std::max(3.0, 0.5 * last_diameter_);
   for (const auto& h : hints) {
     if (found.size() >= wanted) break;
+    bool matched = false;
+    for (const auto& r : found) matched = matched || std::hypot(r.u - h.x, r.v - h.y) < gate;
+    if (matched) continue;
     const double half = std::max(12.0, params_.window_scale * last_diameter_);
     const cv::Rect win = cv::Rect(static_cast<int>(h.x - half), static_cast<int>(h.y - half), static_cast<int>(2 * half),
                                   static_cast<int>(2 * half)) & image;
-    // Start at the hint's row, then the rest of the window.
+    if (win.empty()) continue;
+    const int hx = std::clamp(static_cast<int>(std::lround(h.x)), win.x, win.x + win.width - 1);
     const int hy = std::clamp(static_cast<int>(std::lround(h.y)), win.y, win.y + win.height - 1);
-    std::size_t before = found.size();
-    scan(cv::Rect(win.x, hy, win.width, win.y + win.height - hy), before + 1, found);
-    if (found.size() == before) scan(cv::Rect(win.x, win.y, win.width, hy - win.y), before + 1, found);
+    const std::size_t before = found.size();
+    scan(cv::Rect(hx, hy, win.x + win.width - hx, 1), before + 1, found);  // rest of the centre's row
+    if (found.size() == before) scan(cv::Rect(win.x, hy + 1, win.width, win.y + win.height - hy - 1), before + 1, found);
+    if (found.size() == before) scan(cv::Rect(win.x, win.y, win.width, hy - win.y + 1), before + 1, found);
   }
   if (found.size() < wanted && (hints.empty() || full_search_if_missing)) {
     stats_.full_search = true;
     // The whole image; what is left of a candidate search costs nothing twice.
     scan(image, wanted + 8, found);  // a few spare candidates for identification
+    if (found.size() < wanted) {
+      // Lost with this threshold: one more try in the same frame with the
+      // image's own (Otsu) threshold, from a subsampled histogram.
+      const int otsu = otsu_threshold(gray);
+      if (std::abs(otsu - threshold_) > 12) {
+        threshold_ = otsu;
+        frame_base_ = next_id_;
+        found.clear();
+        scan(image, wanted + 8, found);
+      }
+    }
   }
   std::sort(found.begin(), found.end(), [](const Roundel& a, const Roundel& b) { return a.score > b.score; });
   return found;
+}
+
+int RoundelDetector::otsu_threshold(const cv::Mat& gray) {
+  long hist[256] = {0};
+  long total = 0;
+  for (int y = 0; y < gray.rows; y += 4) {
+    const uint8_t* r = gray.ptr(y);
+    for (int x = 0; x < gray.cols; x += 4, ++total) ++hist[r[x]];
+  }
+  double sum = 0;
+  for (int i = 0; i < 256; ++i) sum += static_cast<double>(i) * hist[i];
+  double sum_b = 0, best = -1;
+  long w_b = 0;
+  int t = 128;
+  for (int i = 0; i < 256; ++i) {
+    w_b += hist[i];
+    if (w_b == 0) continue;
+    const long w_f = total - w_b;
+    if (w_f == 0) break;
+    sum_b += static_cast<double>(i) * hist[i];
+    const double m_b = sum_b / w_b, m_f = (sum - sum_b) / w_f;
+    const double between = static_cast<double>(w_b) * w_f * (m_b - m_f) * (m_b - m_f);
+    if (between > best) {
+      best = between;
+      t = i + 1;
+    }
+  }
+  return std::clamp(t, 8, 248);
 }
 
 void RoundelDetector::feedback(bool success, const std::vector<Roundel>& used) {

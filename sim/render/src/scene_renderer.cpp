@@ -80,7 +80,7 @@ SceneRenderer::SceneRenderer(std::shared_ptr<const RobotModel> model, const std:
         // The marker face: a textured quad on the plate's +z side.
         Visual face = vis;
         face.mesh = mesh_quad_;
-        face.link_M_visual = vis.link_M_visual * at(0, 0, vis.scale.z() / 2 + 1e-4);
+        face.link_M_visual = vis.link_M_visual * at(0, 0, vis.scale.z() / 2 + 2e-5);  // on the face, clear of z-fighting
         face.scale = Eigen::Vector3d(plate_.size_x, plate_.size_y, 1);
         face.material = Material();
         face.material.color = Eigen::Vector4f(1, 1, 1, 1);
@@ -161,4 +161,13 @@ cv::Mat SceneRenderer::render(const SimWorld& world, const ImageEffects& effects
   return img;
 }
 
+}  // namespace vsgrasp::sim
+
+namespace vsgrasp::sim {
+cv::Mat SceneRenderer::render(const SimWorld& world, const Eigen::Isometry3d& world_M_camera, const ImageEffects& effects,
+                              cv::RNG& rng) {
+  cv::Mat img = lens_.apply(render_pinhole(world, world_M_camera));
+  apply_effects(img, effects, noise_, rng);
+  return img;
+}
 }  // namespace vsgrasp::sim

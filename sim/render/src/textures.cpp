@@ -73,6 +73,10 @@ cv::Mat make_plate_texture(const HandPlateLayout& L, const std::string& kind, do
     cv::Mat code;
     enc->encode(L.qr_text, code);
     if (code.empty()) throw std::runtime_error("QR encoding failed");
+    // The encoder adds a quiet zone: keep the code itself, the plate's white
+    // is the quiet zone, and qr.size is the code's side.
+    const cv::Rect tight = cv::boundingRect(code < 128);
+    code = code(tight).clone();
     const int side = static_cast<int>(std::lround(L.qr_size * px_per_m));
     cv::Mat big;
     cv::resize(code, big, cv::Size(side, side), 0, 0, cv::INTER_NEAREST);
@@ -80,8 +84,8 @@ cv::Mat make_plate_texture(const HandPlateLayout& L, const std::string& kind, do
     cv::cvtColor(big, big3, cv::COLOR_GRAY2BGR);
     const cv::Point2d tl = to_px(-L.qr_size / 2, L.qr_size / 2);
     big3.copyTo(t(cv::Rect(static_cast<int>(std::lround(tl.x + 0.5)), static_cast<int>(std::lround(tl.y + 0.5)), side, side)));
-  } else {
-    throw std::invalid_argument("hand plate kind must be 'roundel' or 'qr', got '" + kind + "'");
+  } else if (kind != "blank") {
+    throw std::invalid_argument("hand plate kind must be 'roundel', 'qr' or 'blank', got '" + kind + "'");
   }
   return t;
 }

@@ -9,7 +9,7 @@ namespace vsgrasp::hand {
 
 class QrPlateDetector : public PlateDetector {
  public:
-  explicit QrPlateDetector(const HandPlateLayout& layout) : layout_(layout) {}
+  explicit QrPlateDetector(const HandPlateLayout& layout);
   const char* name() const override { return "qr"; }
   std::vector<Eigen::Vector3d> object_points() const override { return layout_.qr_corners(); }
   PlateObservation detect(const cv::Mat& gray, const std::vector<cv::Point2d>& hints) override;
@@ -17,6 +17,7 @@ class QrPlateDetector : public PlateDetector {
  private:
   HandPlateLayout layout_;
   cv::QRCodeDetector qr_;
+  int modules_ = 21;
 };
 
 }  // namespace vsgrasp::hand

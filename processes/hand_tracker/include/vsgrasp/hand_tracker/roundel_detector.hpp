@@ -28,8 +28,8 @@ struct RoundelParams {
   double inner_to_outer = 0.41;   // inner / outer diameter of the roundels
   int min_ring_pixels = 12;       // smallest ring worth testing
   double max_ring_fraction = 0.02;  // largest ring: this fraction of the image
-  double roundness_tolerance = 0.3;   // |pixels / ellipse area - 1|
-  double ratio_tolerance = 0.5;       // |measured / expected disc-to-ring ratio - 1|
+  double roundness_tolerance = 0.35;  // |pixels / ellipse area - 1|
+  double ratio_min = 0.3, ratio_max = 2.0;  // measured / expected disc-to-ring pixel ratio (small, blurred rings drift)
   double concentricity = 0.2;     // centre distance, as a fraction of the outer semi-minor axis (+1 px)
   int initial_threshold = 128;
   double window_scale = 2.5;      // tracking window half-size in outer diameters
@@ -77,6 +77,7 @@ class RoundelDetector {
   Segment fill(int idx, bool want_black, uint32_t id, long cap, const cv::Rect& bounds);
   bool test_candidate(int idx, Roundel* out);
   void scan(const cv::Rect& area, std::size_t wanted, std::vector<Roundel>& found);
+  static int otsu_threshold(const cv::Mat& gray);
 
   RoundelParams params_;
   int threshold_;

@@ -41,8 +41,9 @@ class SceneRenderer {
   // The camera image (BGR), and the pinhole render before lens and sensor.
   cv::Mat render(const SimWorld& world, const ImageEffects& effects, cv::RNG& rng);
   cv::Mat render_pinhole(const SimWorld& world);
-  // Same, from an arbitrary camera pose (for tests and reference views).
+  // Same, from an arbitrary camera pose (for tests, benchmarks, reference views).
   cv::Mat render_pinhole(const SimWorld& world, const Eigen::Isometry3d& world_M_camera);
+  cv::Mat render(const SimWorld& world, const Eigen::Isometry3d& world_M_camera, const ImageEffects& effects, cv::RNG& rng);
 
  private:
   std::vector<DrawItem> scene(const SimWorld& world) const;

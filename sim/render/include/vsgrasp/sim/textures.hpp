@@ -12,7 +12,8 @@ cv::Mat make_floor_texture(int size = 1024);
 cv::Mat make_wall_texture(int width = 1024, int height = 512, unsigned seed = 1);
 cv::Mat make_wood_texture(int size = 512);
 // The plate as seen from +z: u along +x, v along -y, px_per_m pixels per
-// metre. kind "roundel" (black rings, white discs) or "qr" (one QR code).
+// metre. kind "roundel" (black rings, white discs), "qr" (one QR code) or
+// "blank" (white: for visibility checks).
 cv::Mat make_plate_texture(const HandPlateLayout& layout, const std::string& kind, double px_per_m = 8000);
 
 }  // namespace vsgrasp::sim

@@ -1,0 +1,190 @@
+// vsgrasp-hand-tracker: HAND_POSE (cMh) from the 4 roundels on the hand.
+// Online: CAMERA_BOTTOM + CAMERA_BOTTOM_INFO in, HAND_POSE out, only the
+// newest image processed when frames queue up. Offline: --images or --video
+// with --camera writes a CSV of per-frame detections and poses.
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <opencv2/imgproc.hpp>
+
+#include "vsgrasp/camera/frame_source.hpp"
+#include "vsgrasp/common/calibration_file.hpp"
+#include "vsgrasp/common/camera_model.hpp"
+#include "vsgrasp/common/cli.hpp"
+#include "vsgrasp/common/config.hpp"
+#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/common/log.hpp"
+#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/hand_tracker/hand_tracker.hpp"
+
+using namespace vsgrasp;
+using namespace vsgrasp::hand;
+
+namespace {
+
+void write_csv_header(std::ostream& os) {
+  os << "frame,source,status,reason,reprojection_px,tx,ty,tz,qw,qx,qy,qz";
+  for (int i = 0; i < 4; ++i) os << ",u" << i << ",v" << i;
+  os << ",processing_us\n";
+}
+
+void write_csv_row(std::ostream& os, long frame, const std::string& source, const tracked_pose_t& m) {
+  std::string reason = m.reason;
+  for (char& c : reason)
+    if (c == ',' || c == '"') c = ';';
+  os << frame << "," << source << "," << (m.status == tracked_pose_t::STATUS_TRACKING ? "TRACKING" : "LOST") << ","
+     << reason << "," << std::setprecision(6) << m.reprojection_error;
+  for (double v : m.pose.translation) os << "," << std::setprecision(9) << v;
+  for (double v : m.pose.quaternion) os << "," << std::setprecision(9) << v;
+  for (int i = 0; i < 4; ++i) {
+    if (i < m.nmarkers && m.status == tracked_pose_t::STATUS_TRACKING)
+      os << "," << std::setprecision(8) << m.markers[static_cast<std::size_t>(i)].u << ","
+         << m.markers[static_cast<std::size_t>(i)].v;
+    else
+      os << ",,";
+  }
+  os << "," << m.processing_us << "\n";
+}
+
+int run_offline(HandTracker& tracker, const std::string& images, const std::string& video, const std::string& csv) {
+  camera::SourceSpec spec;
+  spec.kind = images.empty() ? camera::SourceSpec::Kind::Video : camera::SourceSpec::Kind::Images;
+  spec.location = images.empty() ? video : images;
+  camera::FrameSource src(spec);
+  std::string why;
+  if (!src.open(&why)) {
+    log_error(why);
+    return 2;
+  }
+  std::ofstream file;
+  if (!csv.empty()) {
+    file.open(csv);
+    if (!file) {
+      log_error(csv, ": cannot write");
+      return 2;
+    }
+  }
+  std::ostream& os = csv.empty() ? std::cout : file;
+  write_csv_header(os);
+  cv::Mat frame, gray;
+  long n = 0, tracked = 0;
+  while (!shutdown_requested()) {
+    const auto r = src.read(frame, &why);
+    if (r == camera::FrameSource::Read::End) break;
+    const std::string name = spec.kind == camera::SourceSpec::Kind::Images ? src.files()[static_cast<std::size_t>(n)] : std::to_string(n);
+    tracked_pose_t m;
+    if (r == camera::FrameSource::Read::Error) {
+      m.status = tracked_pose_t::STATUS_LOST;
+      m.reason = why;
+      m.nmarkers = 0;
+      m.reprojection_error = 0;
+      m.pose.translation[0] = m.pose.translation[1] = m.pose.translation[2] = 0;
+      m.pose.quaternion[0] = 1;
+      m.pose.quaternion[1] = m.pose.quaternion[2] = m.pose.quaternion[3] = 0;
+      m.processing_us = 0;
+    } else {
+      if (frame.channels() == 3) cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+      else gray = frame;
+      m = tracker.process(gray, n);
+    }
+    if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
+    write_csv_row(os, n, name, m);
+    ++n;
+  }
+  log_info(n, " frames, ", tracked, " tracked (", tracker.detector_name(), ")");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("vsgrasp-hand-tracker: the hand pose from the roundels on the hand");
+  CommonOptions common;
+  add_common_options(app, common);
+  HandTrackerParams params;
+  std::string plate = std::string(VSGRASP_MODELS_DIR) + "/hand_plate.yaml", images, video, calib, csv;
+  std::string image_channel = "CAMERA_BOTTOM", out_channel = "HAND_POSE";
+  app.add_option("--detector", params.detector, "roundel, qr or dot2")->check(CLI::IsMember({"roundel", "qr", "dot2"}))->capture_default_str();
+  app.add_option("--plate", plate, "marker plate layout (models/hand_plate.yaml)")->capture_default_str();
+  app.add_option("--max-reprojection", params.max_reprojection_px, "RMS reprojection error above which the pose is LOST (px)")
+      ->capture_default_str();
+  app.add_option("--images", images, "offline: folder or glob of images");
+  app.add_option("--video", video, "offline: video file");
+  app.add_option("--camera", calib, "calibration file (offline mode; online it comes from CAMERA_BOTTOM_INFO)");
+  app.add_option("--csv", csv, "offline: CSV output (default: standard output)");
+  app.add_option("--image-channel", image_channel)->capture_default_str();
+  app.add_option("--channel", out_channel, "output channel")->capture_default_str();
+  if (const int rc = parse_command_line(app, argc, argv, common, "vsgrasp-hand-tracker"); rc >= 0) return rc;
+
+  std::unique_ptr<HandTracker> tracker;
+  try {
+    tracker = std::make_unique<HandTracker>(load_hand_plate_layout(plate), params);
+    if (!calib.empty()) tracker->set_camera(load_calibration(calib));
+  } catch (const std::exception& e) {
+    log_error(e.what());
+    return 2;
+  }
+  if (!images.empty() || !video.empty()) {
+    if (!images.empty() && !video.empty()) {
+      log_error("--images and --video exclude each other");
+      return 2;
+    }
+    if (!tracker->has_camera()) {
+      log_error("offline mode needs --camera CALIB");
+      return 2;
+    }
+    return run_offline(*tracker, images, video, csv);
+  }
+
+  std::unique_ptr<LcmNode> node;
+  try {
+    node = std::make_unique<LcmNode>(common.lcm_url);
+  } catch (const LcmError& e) {
+    log_error(e.what());
+    return 2;
+  }
+  Clock clock = make_clock(common);
+  image_t latest;
+  bool have_image = false;
+  int64_t latest_recv = 0;
+  uint64_t skipped = 0, bad_info = 0, processed = 0, tracked = 0;
+  node->subscribe<camera_info_t>(image_channel + "_INFO", [&](const camera_info_t& info, const MessageInfo&) {
+    clock.observe(info.utime);
+    const camera_info_t& cur = tracker->camera();
+    const bool same = tracker->has_camera() && cur.width == info.width && cur.height == info.height &&
+                      std::equal(std::begin(cur.K), std::end(cur.K), std::begin(info.K)) && cur.distortion == info.distortion;
+    if (same) return;
+    try {
+      tracker->set_camera(info);
+      log_info("camera ", info.width, "x", info.height, " fx ", info.K[0], " (", info.distortion_model, ")");
+    } catch (const std::exception& e) {
+      if (++bad_info <= 5) log_warn("ignoring CAMERA_BOTTOM_INFO: ", e.what());
+    }
+  });
+  node->subscribe<image_t>(image_channel, [&](const image_t& img, const MessageInfo& info) {
+    clock.observe(img.utime);
+    if (have_image) ++skipped;  // an older frame nobody processed: dropped, never acted on late
+    latest = img;
+    latest_recv = info.recv_utime;
+    have_image = true;
+  });
+  log_info("detector ", tracker->detector_name(), ", LCM ", node->url());
+  while (!shutdown_requested()) {
+    if (node->handle(0.1) < 0) continue;
+    while (node->handle(0) > 0) {  // drain: only the newest frame is worth processing
+    }
+    if (!have_image) continue;
+    have_image = false;
+    tracked_pose_t m = tracker->process(latest);
+    m.utime = clock.is_sim() ? std::max(clock.now(), latest.utime) : wall_utime();
+    m.processing_us = wall_utime() - latest_recv;  // receipt to publication
+    node->publish(out_channel, m);
+    ++processed;
+    if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
+    if (processed % 300 == 0)
+      log_info(processed, " frames, ", tracked, " tracked, ", skipped, " skipped as stale, ", node->total_rejected(),
+               " rejected messages");
+  }
+  log_info(processed, " frames, ", tracked, " tracked, ", skipped, " skipped as stale");
+  return 0;
+}

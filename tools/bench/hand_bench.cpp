@@ -1,0 +1,270 @@
+// vsgrasp-hand-bench: the hand tracker's detectors on simulator renders with
+// ground truth (./vsgrasp bench hand). A fixed set of views of the plate on
+// the simulated hand: 0.15 to 0.8 m, tilted up to 60 deg, any roll, anywhere
+// in the image; clean, noisy, blurred, dim, and partly occluded. For each
+// detector: detection rate, hand position and orientation error, time per
+// frame in full search and in tracking (median, p99), one thread. JSON out.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <opencv2/core.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "vsgrasp/common/camera_model.hpp"
+#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/hand_tracker/hand_tracker.hpp"
+#include "vsgrasp/sim/simulator.hpp"
+
+using namespace vsgrasp;
+using clk = std::chrono::steady_clock;
+
+namespace {
+
+struct View {
+  Eigen::Isometry3d wMc;
+  double distance, tilt;
+  std::string condition;
+};
+
+double pct(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)))];
+}
+
+// A camera looking at the plate centre from distance d, at `tilt` from the
+// plate normal, rolled, with the plate off the image centre by (du, dv) rad.
+Eigen::Isometry3d camera_for(const Eigen::Isometry3d& wMm, double d, double tilt, double azimuth, double roll, double du,
+                             double dv) {
+  const Eigen::Vector3d n = wMm.linear().col(2);
+  const Eigen::Vector3d x = wMm.linear().col(0), y = wMm.linear().col(1);
+  const Eigen::Vector3d dir = (std::cos(tilt) * n + std::sin(tilt) * (std::cos(azimuth) * x + std::sin(azimuth) * y)).normalized();
+  const Eigen::Vector3d eye = wMm.translation() + d * dir;
+  Eigen::Vector3d z = (wMm.translation() - eye).normalized();
+  Eigen::Vector3d up = std::abs(z.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  Eigen::Vector3d xc = z.cross(up).normalized();  // roughly "right"
+  Eigen::Vector3d yc = z.cross(xc);
+  Eigen::Matrix3d R;
+  R.col(0) = xc;
+  R.col(1) = yc;
+  R.col(2) = z;
+  R = R * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+      Eigen::AngleAxisd(du, Eigen::Vector3d::UnitY()).toRotationMatrix() * Eigen::AngleAxisd(-dv, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = eye;
+  return T;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("vsgrasp-hand-bench: hand tracker detectors on simulator renders with ground truth (JSON)");
+  std::string models = VSGRASP_MODELS_DIR;
+  int views = 240, repeats = 20;
+  unsigned seed = 2024;
+  app.add_option("--models", models)->capture_default_str();
+  app.add_option("--views", views, "views per condition")->capture_default_str();
+  app.add_option("--repeats", repeats, "timed repetitions per frame")->capture_default_str();
+  app.add_option("--seed", seed)->capture_default_str();
+  bool verbose = false;
+  std::string only;
+  app.add_flag("--verbose", verbose, "list the views a detector missed (stderr)");
+  app.add_option("--only", only, "run one detector");
+  std::string dump;
+  app.add_option("--dump", dump, "write the images a detector missed in the working range to this folder");
+  CLI11_PARSE(app, argc, argv);
+  cv::setNumThreads(1);
+
+  sim::SimulatorOptions o;
+  o.urdf = models + "/pepper.urdf";
+  o.box_texture = models + "/box_texture.png";
+  o.plate_layout = models + "/hand_plate.yaml";
+  o.camera_spec = sim::pepper_camera(true);
+  sim::Simulator sim(o, {});
+  const HandPlateLayout layout = load_hand_plate_layout(o.plate_layout);
+  const camera_info_t info = sim::camera_info_of(o.camera_spec);
+  // The arm held out in front, hand level.
+  sim::Scenario s;
+  s.start_joints = {{"RShoulderPitch", 0.35}, {"RShoulderRoll", -0.5}, {"RElbowYaw", 0.35}, {"RElbowRoll", 0.7}, {"RWristYaw", -0.25}};
+  s.image_noise_sigma = 0;
+  sim.reset(s, 1);
+  const Eigen::Isometry3d wMm = sim.world().link_pose("RHandPlate");
+  const Eigen::Isometry3d wMh = sim.world().link_pose("r_gripper");
+
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0, 1);
+  const std::vector<std::string> conditions = {"clean", "noise", "blur", "low_light", "occlusion"};
+  std::vector<View> set;
+  for (const auto& c : conditions)
+    for (int i = 0; i < views; ++i) {
+      const double d = 0.15 + 0.65 * U(rng), tilt = (M_PI / 3) * std::sqrt(U(rng));
+      // Keep the plate inside the image: the off-centre angle shrinks near the camera.
+      const double reach = std::max(0.0, 0.38 - 0.03 / d);
+      set.push_back({camera_for(wMm, d, tilt, 2 * M_PI * U(rng), 2 * M_PI * U(rng), reach * (2 * U(rng) - 1),
+                                0.75 * reach * (2 * U(rng) - 1)),
+                     d, tilt, c});
+    }
+
+  std::printf("{\n  \"benchmark\": \"vsgrasp-hand-tracker\",\n  \"views_per_condition\": %d,\n  \"threads\": 1,\n"
+              "  \"range\": {\"distance_m\": [0.15, 0.8], \"tilt_deg\": [0, 60]},\n  \"detectors\": {\n", views);
+  const std::vector<std::string> detectors = {"roundel", "qr", "dot2"};
+  for (std::size_t di = 0; di < detectors.size(); ++di) {
+    const std::string& det = detectors[di];
+    if (!only.empty() && det != only) continue;
+    sim::Scenario sd = s;
+    sd.hand_plate = det == "qr" ? "qr" : "roundel";
+    sim.reset(sd, 1);
+    cv::RNG img_rng(seed);
+    std::map<std::string, std::vector<double>> err_mm, err_deg, full_ms, track_ms;
+    std::map<std::string, int> detected, total, working_det, working_total;
+    std::vector<double> err_mm_40;
+    for (const View& v : set) {
+      sim::ImageEffects fx;
+      if (v.condition == "noise") fx.noise_sigma = 4.0;
+      if (v.condition == "blur") fx.blur_sigma = 1.2;
+      if (v.condition == "low_light") fx.exposure_gain = 0.35;
+      cv::Mat bgr = sim.renderer()->render(sim.world(), v.wMc, fx, img_rng), gray;
+      cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+      if (v.condition == "occlusion") {
+        // A dark bar (a finger of the other hand, a cable) across part of the image.
+        const int w = 640 / 6, x = static_cast<int>(U(rng) * (640 - w));
+        cv::rectangle(gray, cv::Rect(x, 0, w / 3, 480), cv::Scalar(40), cv::FILLED);
+      }
+      hand::HandTrackerParams p;
+      p.detector = det;
+      hand::HandTracker tr(layout, p);
+      tr.set_camera(info);
+      // Full search: a tracker that has never seen the hand.
+      std::vector<double> t_full, t_track;
+      tracked_pose_t m, first;
+      for (int r = 0; r < repeats; ++r) {
+        tr.reset();
+        const auto t0 = clk::now();
+        m = tr.process(gray, 0);
+        t_full.push_back(std::chrono::duration<double, std::milli>(clk::now() - t0).count());
+        if (r == 0) {
+          // The first attempt is the detection that counts (a fresh tracker,
+          // as after a loss); slow detectors are timed fewer times.
+          first = m;
+          if (t_full.back() > 20) break;
+        }
+      }
+      m = first;
+      const bool ok = m.status == tracked_pose_t::STATUS_TRACKING;
+      ++total[v.condition];
+      // The working range: 0.2 to 0.6 m, and every roundel wholly in the image.
+      bool inside = true;
+      {
+        const Eigen::Isometry3d cMm = v.wMc.inverse() * wMm;
+        cv::Mat K, D;
+        to_cv(info, K, D);
+        std::vector<cv::Point3d> rim;
+        for (std::size_t i = 0; i < layout.centres.size(); ++i)
+          for (int k = 0; k < 16; ++k) {
+            const Eigen::Vector3d p = cMm * (layout.centre3(i) + 0.5 * layout.outer_diameter *
+                                                                     Eigen::Vector3d(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8), 0));
+            rim.emplace_back(p.x(), p.y(), p.z());
+          }
+        std::vector<cv::Point2d> px;
+        cv::projectPoints(rim, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, px);
+        for (const auto& q : px) inside = inside && q.x > 2 && q.y > 2 && q.x < 637 && q.y < 477;
+        // Not hidden by the arm: the ring pixels must change when the plate is blank.
+        if (inside) {
+          sim.renderer()->set_plate_kind("blank");
+          cv::RNG r0(1);
+          cv::Mat blank = sim.renderer()->render(sim.world(), v.wMc, sim::ImageEffects(), r0), g0;
+          sim.renderer()->set_plate_kind("roundel");  // same geometry test for every plate
+          cv::RNG r1(1);
+          cv::Mat marked = sim.renderer()->render(sim.world(), v.wMc, sim::ImageEffects(), r1);
+          sim.renderer()->set_plate_kind(sd.hand_plate);
+          std::vector<cv::Point3d> mid;
+          for (std::size_t i = 0; i < layout.centres.size(); ++i)
+            for (int k = 0; k < 16; ++k) {
+              const double rr = 0.25 * (layout.outer_diameter + layout.inner_diameter);
+              const Eigen::Vector3d p = cMm * (layout.centre3(i) + rr * Eigen::Vector3d(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8), 0));
+              mid.emplace_back(p.x(), p.y(), p.z());
+            }
+          // ...and each ring is surrounded by the plate's white (not touching
+          // the arm's silhouette): the blank plate is bright just outside it.
+          std::vector<cv::Point3d> around;
+          for (std::size_t i = 0; i < layout.centres.size(); ++i)
+            for (int k = 0; k < 16; ++k) {
+              const double rr = 0.6 * layout.outer_diameter;
+              const Eigen::Vector3d p = cMm * (layout.centre3(i) + rr * Eigen::Vector3d(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8), 0));
+              around.emplace_back(p.x(), p.y(), p.z());
+            }
+          std::vector<cv::Point2d> mpx, apx;
+          cv::projectPoints(mid, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, mpx);
+          cv::projectPoints(around, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, apx);
+          int changed = 0, white = 0;
+          for (const auto& q : mpx) {
+            const cv::Vec3b a = blank.at<cv::Vec3b>(static_cast<int>(q.y), static_cast<int>(q.x)),
+                            b = marked.at<cv::Vec3b>(static_cast<int>(q.y), static_cast<int>(q.x));
+            changed += std::abs(int(a[1]) - int(b[1])) > 40;
+          }
+          for (const auto& q : apx) white += blank.at<cv::Vec3b>(static_cast<int>(q.y), static_cast<int>(q.x))[1] > 150;
+          inside = changed >= static_cast<int>(0.9 * mpx.size()) && white == static_cast<int>(apx.size());
+        }
+      }
+      const bool working = v.distance >= 0.2 && v.distance <= 0.6 && v.tilt <= M_PI / 3 && inside;
+      if (!ok && working && !dump.empty())
+        cv::imwrite(dump + "/" + det + "_" + v.condition + "_" + std::to_string(static_cast<int>(v.distance * 100)) + "_" +
+                        std::to_string(static_cast<int>(v.tilt * 180 / M_PI)) + ".png",
+                    gray);
+      if (!ok && verbose)
+        std::fprintf(stderr, "%s %s d=%.2f tilt=%.0f%s: %s\n", det.c_str(), v.condition.c_str(), v.distance,
+                     v.tilt * 180 / M_PI, inside ? "" : " (partly outside or hidden)", m.reason.c_str());
+      if (working && v.condition != "occlusion") ++working_total[det];
+      if (ok) {
+        ++detected[v.condition];
+        if (working && v.condition != "occlusion") ++working_det[det];
+        const vpHomogeneousMatrix est = to_vp(m.pose);
+        const vpHomogeneousMatrix truth = to_vp(to_pose(Eigen::Isometry3d(v.wMc.inverse() * wMh)));
+        err_mm[v.condition].push_back(1000 * translation_distance(est, truth));
+        err_deg[v.condition].push_back(180 / M_PI * rotation_distance(est, truth));
+        if (std::abs(v.distance - 0.4) < 0.05) err_mm_40.push_back(1000 * translation_distance(est, truth));
+        // Tracking: the same frame again, from the last pose and centres.
+        tr.reset();
+        tr.process(gray, 0);  // tracking starts from this frame's result
+        for (int r = 0; r < repeats; ++r) {
+          const auto t0 = clk::now();
+          tr.process(gray, 0);
+          t_track.push_back(std::chrono::duration<double, std::milli>(clk::now() - t0).count());
+        }
+      }
+      full_ms[v.condition].push_back(pct(t_full, 0.5));
+      for (double t : t_track) track_ms[v.condition].push_back(t);
+      full_ms["all"].push_back(pct(t_full, 0.5));
+      for (double t : t_track) track_ms["all"].push_back(t);
+    }
+    std::printf("    \"%s\": {\n      \"conditions\": {\n", det.c_str());
+    for (std::size_t ci = 0; ci < conditions.size(); ++ci) {
+      const std::string& c = conditions[ci];
+      std::printf("        \"%s\": {\"detection_rate\": %.4f, \"position_error_mm\": {\"median\": %.3f, \"p95\": %.3f},"
+                  " \"orientation_error_deg\": {\"median\": %.3f, \"p95\": %.3f}, \"full_search_ms_median\": %.3f,"
+                  " \"tracking_ms_median\": %.4f}%s\n",
+                  c.c_str(), total[c] ? double(detected[c]) / total[c] : 0.0, pct(err_mm[c], 0.5), pct(err_mm[c], 0.95),
+                  pct(err_deg[c], 0.5), pct(err_deg[c], 0.95), pct(full_ms[c], 0.5), pct(track_ms[c], 0.5),
+                  ci + 1 < conditions.size() ? "," : "");
+    }
+    const double track_med = pct(track_ms["all"], 0.5);
+    std::printf("      },\n      \"working_range_detection_rate\": %.4f,\n"
+                "      \"full_search_ms\": {\"median\": %.3f, \"p99\": %.3f},\n"
+                "      \"tracking_ms\": {\"median\": %.4f, \"p99\": %.4f, \"frames_per_second\": %.0f},\n"
+                "      \"position_error_mm_at_0.4m\": {\"median\": %.3f, \"p95\": %.3f, \"n\": %zu}\n    }%s\n",
+                working_total[det] ? double(working_det[det]) / working_total[det] : 0.0, pct(full_ms["all"], 0.5),
+                pct(full_ms["all"], 0.99), track_med, pct(track_ms["all"], 0.99), track_med > 0 ? 1000.0 / track_med : 0.0,
+                pct(err_mm_40, 0.5), pct(err_mm_40, 0.95), err_mm_40.size(), di + 1 < detectors.size() ? "," : "");
+  }
+  std::printf("  },\n  \"targets_roundel\": {\"tracking_fps_at_least\": 2000, \"full_search_ms_below\": 2.0,"
+              " \"working_range_detection_rate_at_least\": 0.99, \"position_error_mm_at_0.4m_at_most\": 2.0},\n"
+              "  \"working_range\": \"0.2 to 0.6 m, tilt up to 60 deg, every roundel in the image and not hidden by the arm; clean, noise, blur, low light (no occluder)\"\n}\n");
+  return 0;
+}
