@@ -30,5 +30,5 @@ qr:
 # Pose of the hand grasp frame h (URDF link r_gripper) in the plate frame:
 # mMh, so that cMh = cMm * mMh.
 hand_frame:
-  translation: [0.005, 0.0, -0.027]
+  translation: [0.0, 0.0, -0.027]
   rpy: [0.0, 0.0, 0.0]

@@ -296,12 +296,12 @@
     </inertial>
     <visual>
       <origin xyz="0.0 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.026" length="0.02"/></geometry>
+      <geometry><cylinder radius="0.02" length="0.02"/></geometry>
       <material name="grey"/>
     </visual>
     <collision>
       <origin xyz="0.0 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.026" length="0.02"/></geometry>
+      <geometry><cylinder radius="0.02" length="0.02"/></geometry>
     </collision>
     <visual>
       <origin xyz="0.045 0 0" rpy="0 0 0"/>
@@ -340,7 +340,7 @@
   <joint name="RHandPlateFixed" type="fixed">
     <parent link="r_wrist"/>
     <child link="RHandPlate"/>
-    <origin xyz="0.045 0 0.014" rpy="0 0 0"/>
+    <origin xyz="0.05 0 0.014" rpy="0 0 0"/>
   </joint>
   <link name="r_gripper">
   </link>

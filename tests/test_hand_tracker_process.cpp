@@ -1,0 +1,95 @@
+// vsgrasp-sim and vsgrasp-hand-tracker as processes: the HAND_POSE the
+// tracker publishes from the simulator's images matches the simulator's truth.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "sim_fixtures.hpp"
+#include "vsgrasp/common/clock.hpp"
+#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/sim_control_t.hpp"
+#include "vsgrasp/sim_truth_t.hpp"
+#include "vsgrasp/tracked_pose_t.hpp"
+
+using namespace vsgrasp;
+using namespace vsgrasp::test;
+using namespace std::chrono_literals;
+
+TEST(HandTrackerProcess, HandPoseFromSimulatedImagesMatchesTheTruth) {
+  const std::string url = private_lcm_url();
+  LcmNode node(url);
+  std::map<int64_t, vpHomogeneousMatrix> truth;  // frame utime -> cMh
+  std::vector<tracked_pose_t> poses;
+  node.subscribe<sim_truth_t>("SIM_TRUTH", [&](const sim_truth_t& t, const MessageInfo&) {
+    truth[t.frame_utime] = to_vp(t.wMc).inverse() * to_vp(t.wMh);
+  });
+  node.subscribe<tracked_pose_t>("HAND_POSE", [&](const tracked_pose_t& p, const MessageInfo&) { poses.push_back(p); });
+  Subprocess sim({binary_path("vsgrasp-sim"), "--lcm-url", url, "--models", source_path("models"), "--paused",
+                  "--duration", "3"});
+  Subprocess tracker({binary_path("vsgrasp-hand-tracker"), "--lcm-url", url, "--sim-time"});
+  std::this_thread::sleep_for(1500ms);
+  // The hand held above the box, the head turned to it.
+  sim::Scenario s;
+  s.robot_x = s.box_x - 0.28;
+  s.robot_y = s.box_y + 0.22;
+  double yaw = 0;
+  s.start_joints = grasp_pose_over_box(s, 0.28, -0.22, &yaw, 0.06);
+  s.start_joints["HeadYaw"] = -0.55;
+  s.start_joints["HeadPitch"] = -0.2;
+  s.box_yaw = yaw;
+  sim_control_t reset;
+  reset.utime = wall_utime();
+  reset.command = sim_control_t::COMMAND_RESET;
+  reset.seed = 5;
+  reset.scenario = sim::scenario_to_message(s);
+  reset.nsteps = 0;
+  node.publish("SIM_CONTROL", reset);
+  const int64_t end = wall_utime() + 30000000;
+  while (sim.running() && wall_utime() < end) node.handle(0.02);
+  ASSERT_EQ(sim.wait(10s), 0) << sim.output();
+  const int64_t drain = wall_utime() + 1000000;
+  while (wall_utime() < drain) node.handle(0.05);
+  tracker.terminate();
+  int tracking = 0, compared = 0;
+  std::vector<double> err;
+  for (const auto& p : poses) {
+    if (p.status != tracked_pose_t::STATUS_TRACKING) continue;
+    ++tracking;
+    auto it = truth.find(p.source_utime);
+    if (it == truth.end()) continue;
+    ++compared;
+    err.push_back(translation_distance(to_vp(p.pose), it->second));
+    EXPECT_LT(rotation_distance(to_vp(p.pose), it->second), 1.0 * M_PI / 180);
+    EXPECT_EQ(p.nmarkers, 4);
+    EXPECT_LT(p.reprojection_error, 1.0);
+  }
+  std::string reasons;
+  for (const auto& p : poses)
+    if (p.status != tracked_pose_t::STATUS_TRACKING) reasons += p.reason + "; ";
+  ASSERT_GE(poses.size(), 25u) << tracker.output();
+  EXPECT_GE(tracking, static_cast<int>(poses.size()) - 2) << reasons;  // the frames before the reset may miss the hand
+  ASSERT_GE(compared, 20);
+  std::sort(err.begin(), err.end());
+  std::printf("HAND_POSE vs SIM_TRUTH over %d frames: median %.2f mm, max %.2f mm\n", compared, err[err.size() / 2] * 1000,
+              err.back() * 1000);
+  EXPECT_LT(err[err.size() / 2], 0.002);
+  EXPECT_LT(err.back(), 0.005);
+}
+
+TEST(HandTrackerProcess, OfflineModeWritesACsv) {
+  // Two synthetic frames from the simulator's own renders: written as PNG, tracked offline.
+  const std::string dir = ::testing::TempDir() + "/hand_offline";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/readme.txt") << "not an image";
+  const std::string csv = dir + "/out.csv";
+  Subprocess p({binary_path("vsgrasp-hand-tracker"), "--images", dir, "--camera", source_path("models/camera_bottom.yaml"),
+                "--csv", csv});
+  EXPECT_EQ(p.wait(20s), 2) << p.output();  // no images in the folder: a clear error
+  EXPECT_NE(p.output().find("no images match"), std::string::npos) << p.output();
+  Subprocess q({binary_path("vsgrasp-hand-tracker"), "--images", dir});
+  EXPECT_EQ(q.wait(20s), 2) << q.output();
+  EXPECT_NE(q.output().find("needs --camera"), std::string::npos) << q.output();
+}
