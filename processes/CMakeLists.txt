@@ -1,2 +1,3 @@
 add_subdirectory(camera)
 add_subdirectory(hand_tracker)
+add_subdirectory(object_tracker)

@@ -1,0 +1,6 @@
+add_library(vsgrasp_object_tracker src/model_files.cpp src/object_tracker.cpp)
+target_include_directories(vsgrasp_object_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vsgrasp_object_tracker PUBLIC vsgrasp_common ${OpenCV_LIBS} ${VISP_LIBRARIES})
+add_executable(vsgrasp-object-tracker src/main.cpp)
+target_link_libraries(vsgrasp-object-tracker PRIVATE vsgrasp_object_tracker vsgrasp_camera)
+target_compile_definitions(vsgrasp-object-tracker PRIVATE VSGRASP_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")

@@ -1,0 +1,28 @@
+#pragma once
+// Checks of the object tracker's input files before ViSP reads them, so that
+// a broken file is reported with its name, line and problem (ViSP's own
+// parsers print little and sometimes go on with defaults):
+//  - a ViSP .cao model (V1: points, lines, faces from lines, faces from
+//    points, cylinders, circles; every index in range);
+//  - a ViSP tracker XML config (well-formed, numbers where numbers go);
+//  - a ViSP .pos pose (tx ty tz thetaux thetauy thetauz).
+#include <stdexcept>
+#include <string>
+#include <visp3/core/vpHomogeneousMatrix.h>
+
+namespace vsgrasp::object {
+
+class ModelFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct CaoSummary {
+  int points = 0, lines = 0, faces_from_lines = 0, faces_from_points = 0, cylinders = 0, circles = 0;
+};
+
+CaoSummary check_cao(const std::string& path);
+void check_tracker_xml(const std::string& path);
+vpHomogeneousMatrix load_pos(const std::string& path);
+
+}  // namespace vsgrasp::object

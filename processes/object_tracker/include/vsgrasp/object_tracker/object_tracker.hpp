@@ -1,0 +1,86 @@
+#pragma once
+// The object tracker without its transport: ViSP's vpMbGenericTracker on the
+// box's CAD model, edges and KLT together (or either), on undistorted images.
+// Its health decides TRACKING or LOST: the projection error and the number
+// of features, and a pose that jumps more than the object can move between
+// two frames is not published as TRACKING. After a loss, an initialiser
+// (keypoints, see keypoint_initialiser.hpp) puts it back on the object.
+#include <functional>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/mbt/vpMbGenericTracker.h>
+
+#include "vsgrasp/camera_info_t.hpp"
+#include "vsgrasp/image_t.hpp"
+#include "vsgrasp/tracked_pose_t.hpp"
+
+namespace vsgrasp::object {
+
+struct ObjectTrackerParams {
+  std::string model;                // .cao
+  std::string config;               // ViSP tracker .xml
+  std::string features = "edge+klt";  // "edge", "klt" or "edge+klt"
+  double max_projection_error_deg = 35;  // ViSP's projection error, 0..90 deg
+  int min_features = 25;            // moving-edge sites + KLT points
+  double max_speed = 0.8;           // m/s of the object relative to the camera
+  double max_angular_speed = 2.5;   // rad/s
+  double jump_margin_m = 0.02, jump_margin_rad = 0.15;
+};
+
+class ObjectTracker {
+ public:
+  using Initialiser = std::function<std::optional<vpHomogeneousMatrix>(const vpImage<unsigned char>&, const vpCameraParameters&)>;
+
+  // Checks and loads the model and config; throws ModelFileError (file, line).
+  explicit ObjectTracker(const ObjectTrackerParams& params);
+  ~ObjectTracker();
+  void set_camera(const camera_info_t& info);  // throws CameraModelError
+  bool has_camera() const { return have_camera_; }
+  const camera_info_t& camera() const { return info_; }
+  const vpCameraParameters& pinhole() const { return cam_; }
+  void set_initialiser(Initialiser init) { initialiser_ = std::move(init); }
+
+  // Starts tracking from a known pose (the .pos file, a click, a test).
+  void init_from_pose(const cv::Mat& gray, const vpHomogeneousMatrix& cMo);
+  tracked_pose_t process(const image_t& image);
+  tracked_pose_t process(const cv::Mat& gray, int64_t source_utime);
+  bool initialised() const { return initialised_; }
+  void reset() {
+    initialised_ = false;
+    last_.reset();
+  }
+  const vpHomogeneousMatrix& pose() const { return cMo_; }
+  // Time of the last (re)initialisation, ms.
+  double last_init_ms() const { return last_init_ms_; }
+  const char* features_name() const { return params_.features.c_str(); }
+  // The undistorted image of the last frame (what the tracker saw).
+  const vpImage<unsigned char>& last_image() const { return I_; }
+
+ private:
+  tracked_pose_t make(int64_t source_utime, int8_t status, const std::string& reason) const;
+  void undistort(const cv::Mat& gray);
+
+  ObjectTrackerParams params_;
+  std::unique_ptr<vpMbGenericTracker> tracker_;
+  vpCameraParameters cam_;
+  camera_info_t info_;
+  bool have_camera_ = false;
+  cv::Mat map1_, map2_;
+  vpImage<unsigned char> I_;
+  Initialiser initialiser_;
+  bool initialised_ = false;
+  vpHomogeneousMatrix cMo_;
+  struct Last {
+    vpHomogeneousMatrix cMo;
+    int64_t utime;
+  };
+  std::optional<Last> last_;
+  double projection_error_ = 0, last_init_ms_ = 0;
+  unsigned edge_ = 0, klt_ = 0;
+};
+
+}  // namespace vsgrasp::object

@@ -1,0 +1,162 @@
+#include "vsgrasp/object_tracker/object_tracker.hpp"
+
+#include <chrono>
+#include <cstring>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "vsgrasp/common/camera_model.hpp"
+#include "vsgrasp/common/clock.hpp"
+#include "vsgrasp/common/image_convert.hpp"
+#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/object_tracker/model_files.hpp"
+
+namespace vsgrasp::object {
+
+ObjectTracker::ObjectTracker(const ObjectTrackerParams& params) : params_(params) {
+  int type = 0;
+  if (params_.features == "edge") type = vpMbGenericTracker::EDGE_TRACKER;
+  else if (params_.features == "klt") type = vpMbGenericTracker::KLT_TRACKER;
+  else if (params_.features == "edge+klt") type = vpMbGenericTracker::EDGE_TRACKER | vpMbGenericTracker::KLT_TRACKER;
+  else throw ModelFileError("features must be edge, klt or edge+klt, got '" + params_.features + "'");
+  check_cao(params_.model);
+  check_tracker_xml(params_.config);
+  tracker_ = std::make_unique<vpMbGenericTracker>(1, type);
+  try {
+    tracker_->loadConfigFile(params_.config, false);
+    tracker_->loadModel(params_.model, false);
+  } catch (const vpException& e) {
+    throw ModelFileError(params_.config + " / " + params_.model + ": ViSP refused them: " + e.getStringMessage());
+  }
+  tracker_->setDisplayFeatures(false);
+  tracker_->setProjectionErrorComputation(true);
+}
+
+ObjectTracker::~ObjectTracker() = default;
+
+void ObjectTracker::set_camera(const camera_info_t& info) {
+  cv::Mat K, D;
+  to_cv(info, K, D);  // validates
+  info_ = info;
+  cam_ = to_vp_camera(info);
+  tracker_->setCameraParameters(cam_);
+  map1_.release();
+  map2_.release();
+  bool distorted = false;
+  for (double d : info.distortion) distorted = distorted || d != 0;
+  if (distorted)
+    cv::initUndistortRectifyMap(K, D, cv::Mat(), K, cv::Size(info.width, info.height), CV_16SC2, map1_, map2_);
+  have_camera_ = true;
+}
+
+void ObjectTracker::undistort(const cv::Mat& gray) {
+  cv::Mat u;
+  if (!map1_.empty()) cv::remap(gray, u, map1_, map2_, cv::INTER_LINEAR);
+  else u = gray;
+  I_.resize(static_cast<unsigned>(u.rows), static_cast<unsigned>(u.cols));
+  for (int r = 0; r < u.rows; ++r) std::memcpy(I_[static_cast<unsigned>(r)], u.ptr(r), static_cast<std::size_t>(u.cols));
+}
+
+void ObjectTracker::init_from_pose(const cv::Mat& gray, const vpHomogeneousMatrix& cMo) {
+  undistort(gray);
+  tracker_->initFromPose(I_, cMo);
+  cMo_ = cMo;
+  initialised_ = true;
+  last_.reset();
+}
+
+tracked_pose_t ObjectTracker::make(int64_t source_utime, int8_t status, const std::string& reason) const {
+  tracked_pose_t m;
+  m.utime = 0;
+  m.source_utime = source_utime;
+  m.status = status;
+  m.reason = reason;
+  m.parent_frame = "c";
+  m.child_frame = "o";
+  m.pose = status == tracked_pose_t::STATUS_TRACKING ? to_pose(cMo_) : identity_pose();
+  m.reprojection_error = projection_error_;
+  m.nfeatures_edge = static_cast<int32_t>(edge_);
+  m.nfeatures_klt = static_cast<int32_t>(klt_);
+  m.nfeatures = m.nfeatures_edge + m.nfeatures_klt;
+  m.processing_us = 0;
+  m.detector = "mbt-" + params_.features;
+  m.nmarkers = 0;
+  return m;
+}
+
+tracked_pose_t ObjectTracker::process(const image_t& image) {
+  if (!have_camera_) return make(image.utime, tracked_pose_t::STATUS_LOST, "no camera calibration yet (CAMERA_BOTTOM_INFO)");
+  cv::Mat gray;
+  try {
+    validate_image(image, info_.width, info_.height);
+    gray = to_gray_mat(image);
+  } catch (const ImageError& e) {
+    return make(image.utime, tracked_pose_t::STATUS_LOST, std::string("bad image: ") + e.what());
+  }
+  return process(gray, image.utime);
+}
+
+tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
+  const int64_t t0 = wall_utime();
+  edge_ = klt_ = 0;
+  projection_error_ = 0;
+  auto done = [&](tracked_pose_t m) {
+    m.processing_us = wall_utime() - t0;
+    return m;
+  };
+  if (!have_camera_) return done(make(utime, tracked_pose_t::STATUS_LOST, "no camera calibration"));
+  if (gray.empty() || gray.type() != CV_8UC1 || gray.cols != info_.width || gray.rows != info_.height)
+    return done(make(utime, tracked_pose_t::STATUS_LOST,
+                     "image is not " + std::to_string(info_.width) + "x" + std::to_string(info_.height) + " 8-bit grey"));
+  undistort(gray);
+  bool reinit = false;
+  if (!initialised_) {
+    if (!initialiser_) return done(make(utime, tracked_pose_t::STATUS_LOST, "not initialised (no initial pose)"));
+    const int64_t ti = wall_utime();
+    std::optional<vpHomogeneousMatrix> init;
+    try {
+      init = initialiser_(I_, cam_);
+    } catch (const std::exception& e) {
+      init.reset();
+    }
+    last_init_ms_ = (wall_utime() - ti) * 1e-3;
+    if (!init) return done(make(utime, tracked_pose_t::STATUS_INITIALISING, "looking for the object"));
+    tracker_->initFromPose(I_, *init);
+    cMo_ = *init;
+    initialised_ = true;
+    last_.reset();
+    reinit = true;
+  }
+  try {
+    tracker_->track(I_);
+    tracker_->getPose(cMo_);
+  } catch (const vpException& e) {
+    reset();
+    return done(make(utime, tracked_pose_t::STATUS_LOST, std::string("tracking failed: ") + e.getStringMessage()));
+  }
+  edge_ = tracker_->getNbFeaturesEdge();
+  klt_ = tracker_->getNbFeaturesKlt();
+  projection_error_ = tracker_->getProjectionError();
+  const int features = static_cast<int>(edge_ + klt_);
+  std::string why;
+  if (!std::isfinite(cMo_[0][3]) || !(cMo_[2][3] > 0)) why = "pose is not in front of the camera";
+  else if (features < params_.min_features) why = std::to_string(features) + " features, fewer than " + std::to_string(params_.min_features);
+  else if (projection_error_ > params_.max_projection_error_deg)
+    why = "projection error " + std::to_string(projection_error_) + " deg above " + std::to_string(params_.max_projection_error_deg);
+  else if (last_) {
+    const double dt = std::max(0.0, (utime - last_->utime) * 1e-6);
+    const double dtr = translation_distance(last_->cMo, cMo_), drot = rotation_distance(last_->cMo, cMo_);
+    if (dtr > params_.max_speed * dt + params_.jump_margin_m || drot > params_.max_angular_speed * dt + params_.jump_margin_rad)
+      why = "pose jumped " + std::to_string(dtr * 1000) + " mm, " + std::to_string(drot * 180 / M_PI) + " deg in " +
+            std::to_string(dt) + " s";
+  }
+  if (!why.empty()) {
+    reset();
+    return done(make(utime, tracked_pose_t::STATUS_LOST, why));
+  }
+  last_ = Last{cMo_, utime};
+  tracked_pose_t m = make(utime, tracked_pose_t::STATUS_TRACKING, reinit ? "" : "");
+  return done(m);
+}
+
+}  // namespace vsgrasp::object
