@@ -58,3 +58,4 @@ vsgrasp_add_test(test_hand_tracker_process SOURCES test_hand_tracker_process.cpp
 add_dependencies(test_hand_tracker_process vsgrasp-sim vsgrasp-hand-tracker)
 vsgrasp_add_test(test_object_tracker SOURCES test_object_tracker.cpp LIBS vsgrasp_object_tracker TIMEOUT 300)
 add_dependencies(test_object_tracker vsgrasp-object-tracker)
+vsgrasp_add_test(test_object_autoinit SOURCES test_object_autoinit.cpp LIBS vsgrasp_object_tracker vsgrasp_sim_app TIMEOUT 300)

@@ -1,4 +1,4 @@
-add_library(vsgrasp_object_tracker src/model_files.cpp src/object_tracker.cpp)
+add_library(vsgrasp_object_tracker src/model_files.cpp src/object_tracker.cpp src/keypoint_initialiser.cpp)
 target_include_directories(vsgrasp_object_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vsgrasp_object_tracker PUBLIC vsgrasp_common ${OpenCV_LIBS} ${VISP_LIBRARIES})
 add_executable(vsgrasp-object-tracker src/main.cpp)

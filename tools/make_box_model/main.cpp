@@ -18,9 +18,14 @@ namespace {
 void draw_face(cv::Mat cell, int face, std::mt19937& rng) {
   static const cv::Scalar bg[6] = {{40, 90, 200}, {200, 120, 30}, {60, 170, 60}, {150, 40, 150}, {30, 160, 200}, {90, 90, 90}};
   cell.setTo(bg[face]);
-  std::uniform_int_distribution<int> ux(0, cell.cols - 1), uy(0, cell.rows - 1), uc(0, 255), ur(6, cell.cols / 5);
-  for (int i = 0; i < 60; ++i) {
-    const cv::Scalar c(uc(rng), uc(rng), uc(rng));
+  std::uniform_int_distribution<int> ux(0, cell.cols - 1), uy(0, cell.rows - 1), uc(0, 255), ur(6, cell.cols / 5), dark(0, 50),
+      light(190, 255);
+  std::bernoulli_distribution coin(0.5);
+  for (int i = 0; i < 70; ++i) {
+    // Dark or light shapes, so that the texture keeps its contrast in grey
+    // (the trackers work on grey images): keypoints and KLT need it.
+    const bool d = coin(rng);
+    const cv::Scalar c(d ? dark(rng) : light(rng), d ? dark(rng) : light(rng), d ? dark(rng) : light(rng));
     const cv::Point p(ux(rng), uy(rng));
     switch (i % 4) {
       case 0: cv::circle(cell, p, ur(rng), c, cv::FILLED, cv::LINE_AA); break;

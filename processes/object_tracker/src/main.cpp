@@ -17,6 +17,7 @@
 #include "vsgrasp/common/log.hpp"
 #include "vsgrasp/common/pose_convert.hpp"
 #include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
 #include "vsgrasp/object_tracker/model_files.hpp"
 #include "vsgrasp/object_tracker/object_tracker.hpp"
 
@@ -65,6 +66,12 @@ int main(int argc, char** argv) {
   app.add_option("--max-projection-error", params.max_projection_error_deg, "LOST above this projection error (deg)")->capture_default_str();
   app.add_option("--min-features", params.min_features, "LOST below this many features")->capture_default_str();
   app.add_option("--init-pose", init_pose, "initial pose, ViSP .pos (tx ty tz thetaux thetauy thetauz)");
+  std::string keypoints = std::string(VSGRASP_MODELS_DIR) + "/box_keypoints.bin";
+  bool auto_init = false, no_auto_init = false;
+  app.add_option("--keypoints", keypoints, "keypoint learning data for automatic (re)initialisation (vsgrasp-learn-box)")
+      ->capture_default_str();
+  app.add_flag("--auto-init", auto_init, "offline: initialise from keypoints instead of --init-pose (online: the default)");
+  app.add_flag("--no-auto-init", no_auto_init, "online: no keypoint (re)initialisation (needs --init-pose)");
   app.add_option("--images", images, "offline: folder or glob of images");
   app.add_option("--video", video, "offline: video file");
   app.add_option("--camera", calib, "calibration file (default offline: the config's <camera>; online: CAMERA_BOTTOM_INFO)");
@@ -79,6 +86,13 @@ int main(int argc, char** argv) {
     tracker = std::make_unique<ObjectTracker>(params);
     if (!calib.empty()) tracker->set_camera(load_calibration(calib));
     if (!init_pose.empty()) initial = load_pos(init_pose);
+    const bool offline = !images.empty() || !video.empty();
+    if ((offline && auto_init) || (!offline && !no_auto_init)) {
+      auto kp = std::make_shared<KeypointInitialiser>();
+      kp->load(keypoints);
+      log_info("automatic initialisation from ", kp->reference_size(), " keypoints (", keypoints, ")");
+      tracker->set_initialiser([kp](const vpImage<unsigned char>& I, const vpCameraParameters& cam) { return kp->detect(I, cam); });
+    }
   } catch (const std::exception& e) {
     log_error(e.what());
     return 2;
@@ -94,8 +108,8 @@ int main(int argc, char** argv) {
       log_error(why);
       return 2;
     }
-    if (!initial) {
-      log_error("offline mode needs --init-pose (or a keypoint initialiser)");
+    if (!initial && !auto_init) {
+      log_error("offline mode needs --init-pose FILE or --auto-init");
       return 2;
     }
     std::ofstream file;
@@ -133,7 +147,7 @@ int main(int argc, char** argv) {
           return 2;
         }
       }
-      if (n == 0) tracker->init_from_pose(gray, *initial);
+      if (n == 0 && initial) tracker->init_from_pose(gray, *initial);
       const tracked_pose_t m = tracker->process(gray, n * 33333);
       if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
       const std::string name = spec.kind == camera::SourceSpec::Kind::Images ? src.files()[static_cast<std::size_t>(n)] : std::to_string(n);
