@@ -1,0 +1,155 @@
+// vsgrasp-object-bench: the object tracker on simulator renders with ground
+// truth (./vsgrasp bench object). Approach trajectories of the camera towards
+// the box, 1.5 m down to 0.3 m, with a lighting change half way and the hand
+// partly covering the box for a stretch; for edges, KLT and edges + KLT: the
+// translation and rotation error of cMo (all, and within 0.6 m), time per
+// frame (median, p99, one thread), frames LOST, and the time to
+// (re)initialise from keypoints. JSON out.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "vsgrasp/common/camera_model.hpp"
+#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
+#include "vsgrasp/object_tracker/object_tracker.hpp"
+#include "vsgrasp/sim/simulator.hpp"
+
+using namespace vsgrasp;
+using clk = std::chrono::steady_clock;
+
+namespace {
+double pct(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)))];
+}
+struct Frame {
+  cv::Mat gray;
+  vpHomogeneousMatrix cMo;
+  double distance;
+  bool occluded;
+};
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("vsgrasp-object-bench: object tracker on simulator renders with ground truth (JSON)");
+  std::string models = VSGRASP_MODELS_DIR;
+  int trajectories = 3, frames = 120;
+  app.add_option("--models", models)->capture_default_str();
+  app.add_option("--trajectories", trajectories)->capture_default_str();
+  app.add_option("--frames", frames, "frames per trajectory")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  cv::setNumThreads(1);
+
+  sim::SimulatorOptions o;
+  o.urdf = models + "/pepper.urdf";
+  o.box_texture = models + "/box_texture.png";
+  o.plate_layout = models + "/hand_plate.yaml";
+  o.camera_spec = sim::pepper_camera(true);
+  sim::Simulator sim(o, {});
+  const camera_info_t info = sim::camera_info_of(o.camera_spec);
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> U(0, 1);
+
+  // Render every trajectory once; the three trackers see the same frames.
+  std::vector<std::vector<Frame>> sets;
+  for (int t = 0; t < trajectories; ++t) {
+    sim::Scenario s;
+    s.robot_x = -1.5;
+    s.box_yaw = 2 * M_PI * U(rng);
+    const double az0 = M_PI + (U(rng) - 0.5), el = 0.45 + 0.2 * U(rng);
+    cv::RNG img_rng(t + 1);
+    std::vector<Frame> seq;
+    for (int f = 0; f < frames; ++f) {
+      const double a = static_cast<double>(f) / (frames - 1);
+      if (f == 0 || f == frames / 2) {  // lighting change half way
+        s.light_intensity = f == 0 ? 1.0 : 0.55;
+        s.light_direction[0] = f == 0 ? -0.3 : 0.6;
+        sim.reset(s, t);
+      }
+      const Eigen::Isometry3d wMo = sim.world().box_pose();
+      const double d = 1.5 - 1.2 * a, az = az0 + 0.3 * std::sin(3 * a), e = el + 0.1 * std::sin(2 * a);
+      const Eigen::Vector3d target = wMo.translation() + Eigen::Vector3d(0, 0, 0.02 * std::sin(5 * a));
+      const Eigen::Vector3d eye = target + d * Eigen::Vector3d(std::cos(e) * std::cos(az), std::cos(e) * std::sin(az), std::sin(e));
+      const Eigen::Vector3d z = (target - eye).normalized(), x = z.cross(Eigen::Vector3d::UnitZ()).normalized(), y = z.cross(x);
+      Eigen::Isometry3d wMc = Eigen::Isometry3d::Identity();
+      wMc.linear().col(0) = x;
+      wMc.linear().col(1) = y;
+      wMc.linear().col(2) = z;
+      wMc.translation() = eye;
+      sim::ImageEffects fx;
+      fx.noise_sigma = 1.5;
+      cv::Mat g;
+      cv::cvtColor(sim.renderer()->render(sim.world(), wMc, fx, img_rng), g, cv::COLOR_BGR2GRAY);
+      Frame fr{g, to_vp(to_pose(Eigen::Isometry3d(wMc.inverse() * wMo))), d, false};
+      if (a > 0.7 && a < 0.8) {  // the hand covers part of the box
+        const vpHomogeneousMatrix& M = fr.cMo;
+        const double u = info.K[0] * M[0][3] / M[2][3] + info.K[2], v = info.K[4] * M[1][3] / M[2][3] + info.K[5];
+        const int w = static_cast<int>(0.03 * info.K[0] / M[2][3]);
+        cv::rectangle(fr.gray, cv::Rect(static_cast<int>(u), static_cast<int>(v) - 2 * w, 2 * w, 4 * w), cv::Scalar(70), cv::FILLED);
+        fr.occluded = true;
+      }
+      seq.push_back(fr);
+    }
+    sets.push_back(std::move(seq));
+  }
+
+  auto kp = std::make_shared<object::KeypointInitialiser>();
+  kp->load(models + "/box_keypoints.bin");
+  std::printf("{\n  \"benchmark\": \"vsgrasp-object-tracker\",\n  \"trajectories\": %d,\n  \"frames_per_trajectory\": %d,\n"
+              "  \"distance_m\": [0.3, 1.5],\n  \"threads\": 1,\n  \"modes\": {\n", trajectories, frames);
+  const std::vector<std::string> modes = {"edge", "klt", "edge+klt"};
+  for (std::size_t mi = 0; mi < modes.size(); ++mi) {
+    std::vector<double> t_ms, e_mm, e_deg, near_mm, near_deg, init_ms;
+    int lost = 0, total = 0, lost_visible = 0;
+    for (const auto& seq : sets) {
+      object::ObjectTrackerParams p;
+      p.model = models + "/box.cao";
+      p.config = models + "/box.xml";
+      p.features = modes[mi];
+      object::ObjectTracker tr(p);
+      tr.set_camera(info);
+      tr.set_initialiser([kp](const vpImage<unsigned char>& I, const vpCameraParameters& cam) { return kp->detect(I, cam); });
+      tr.init_from_pose(seq[0].gray, seq[0].cMo);
+      for (std::size_t f = 0; f < seq.size(); ++f) {
+        const auto t0 = clk::now();
+        const tracked_pose_t m = tr.process(seq[f].gray, static_cast<int64_t>(f * 66666));
+        const double ms = std::chrono::duration<double, std::milli>(clk::now() - t0).count();
+        ++total;
+        if (m.status != tracked_pose_t::STATUS_TRACKING) {
+          ++lost;
+          if (!seq[f].occluded) ++lost_visible;
+          if (!tr.initialised()) init_ms.push_back(ms);
+          continue;
+        }
+        t_ms.push_back(ms);
+        const vpHomogeneousMatrix est = to_vp(m.pose);
+        const double et = 1000 * translation_distance(est, seq[f].cMo), er = 180 / M_PI * rotation_distance(est, seq[f].cMo);
+        e_mm.push_back(et);
+        e_deg.push_back(er);
+        if (seq[f].distance <= 0.6) {
+          near_mm.push_back(et);
+          near_deg.push_back(er);
+        }
+      }
+    }
+    std::printf("    \"%s\": {\"frame_ms\": {\"median\": %.2f, \"p99\": %.2f}, \"translation_error_mm\": {\"median\": %.2f, \"p95\": %.2f},"
+                " \"rotation_error_deg\": {\"median\": %.2f, \"p95\": %.2f}, \"within_0.6m\": {\"translation_error_mm_median\": %.2f,"
+                " \"rotation_error_deg_median\": %.2f, \"frames\": %zu}, \"frames_lost\": %d, \"frames_lost_while_visible\": %d,"
+                " \"frames\": %d, \"reinit_attempt_ms_median\": %.1f}%s\n",
+                modes[mi].c_str(), pct(t_ms, 0.5), pct(t_ms, 0.99), pct(e_mm, 0.5), pct(e_mm, 0.95), pct(e_deg, 0.5), pct(e_deg, 0.95),
+                pct(near_mm, 0.5), pct(near_deg, 0.5), near_mm.size(), lost, lost_visible, total, pct(init_ms, 0.5),
+                mi + 1 < modes.size() ? "," : "");
+  }
+  std::printf("  },\n  \"targets\": {\"edge+klt_frame_ms_below\": 10, \"within_0.6m_mm_at_most\": 3, \"within_0.6m_deg_at_most\": 1,"
+              " \"recovery_s_at_most\": 1}\n}\n");
+  return 0;
+}
