@@ -125,7 +125,11 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<double>> err_mm, err_deg, full_ms, track_ms;
     std::map<std::string, int> detected, total, working_det, working_total;
     std::vector<double> err_mm_40;
+    // vpDot2's whole-image search takes 0.1 to 1 s a frame: a quarter of the views.
+    const std::size_t stride = det == "dot2" ? 4 : 1;
+    std::size_t index = 0;
     for (const View& v : set) {
+      if (index++ % stride != 0) continue;
       sim::ImageEffects fx;
       if (v.condition == "noise") fx.noise_sigma = 4.0;
       if (v.condition == "blur") fx.blur_sigma = 1.2;
@@ -244,7 +248,7 @@ int main(int argc, char** argv) {
       full_ms["all"].push_back(pct(t_full, 0.5));
       for (double t : t_track) track_ms["all"].push_back(t);
     }
-    std::printf("    \"%s\": {\n      \"conditions\": {\n", det.c_str());
+    std::printf("    \"%s\": {\n      \"views_used\": \"1 in %zu\",\n      \"conditions\": {\n", det.c_str(), stride);
     for (std::size_t ci = 0; ci < conditions.size(); ++ci) {
       const std::string& c = conditions[ci];
       std::printf("        \"%s\": {\"detection_rate\": %.4f, \"position_error_mm\": {\"median\": %.3f, \"p95\": %.3f},"
@@ -262,6 +266,7 @@ int main(int argc, char** argv) {
                 working_total[det] ? double(working_det[det]) / working_total[det] : 0.0, pct(full_ms["all"], 0.5),
                 pct(full_ms["all"], 0.99), track_med, pct(track_ms["all"], 0.99), track_med > 0 ? 1000.0 / track_med : 0.0,
                 pct(err_mm_40, 0.5), pct(err_mm_40, 0.95), err_mm_40.size(), di + 1 < detectors.size() ? "," : "");
+    std::fflush(stdout);
   }
   std::printf("  },\n  \"targets_roundel\": {\"tracking_fps_at_least\": 2000, \"full_search_ms_below\": 2.0,"
               " \"working_range_detection_rate_at_least\": 0.99, \"position_error_mm_at_0.4m_at_most\": 2.0},\n"

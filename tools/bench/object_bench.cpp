@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
   app.add_option("--models", models)->capture_default_str();
   app.add_option("--trajectories", trajectories)->capture_default_str();
   app.add_option("--frames", frames, "frames per trajectory")->capture_default_str();
+  bool verbose = false;
+  app.add_flag("--verbose", verbose, "print why frames were lost (stderr)");
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(1);
 
@@ -127,6 +129,7 @@ int main(int argc, char** argv) {
         if (m.status != tracked_pose_t::STATUS_TRACKING) {
           ++lost;
           if (!seq[f].occluded) ++lost_visible;
+          if (verbose) std::fprintf(stderr, "%s frame %zu d=%.2f: %s\n", modes[mi].c_str(), f, seq[f].distance, m.reason.c_str());
           if (!tr.initialised()) init_ms.push_back(ms);
           continue;
         }

@@ -141,7 +141,9 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
   std::string why;
   if (!std::isfinite(cMo_[0][3]) || !(cMo_[2][3] > 0)) why = "pose is not in front of the camera";
   else if (features < params_.min_features) why = std::to_string(features) + " features, fewer than " + std::to_string(params_.min_features);
-  else if (projection_error_ > params_.max_projection_error_deg)
+  // ViSP's projection error is measured on the moving edges: it means
+  // nothing (it reads 90) for the KLT-only tracker.
+  else if (params_.features != "klt" && projection_error_ > params_.max_projection_error_deg)
     why = "projection error " + std::to_string(projection_error_) + " deg above " + std::to_string(params_.max_projection_error_deg);
   else if (last_) {
     const double dt = std::max(0.0, (utime - last_->utime) * 1e-6);
