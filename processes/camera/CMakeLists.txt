@@ -1,4 +1,4 @@
-add_library(vsgrasp_camera src/frame_source.cpp)
+add_library(vsgrasp_camera src/frame_source.cpp src/offline_frames.cpp)
 target_include_directories(vsgrasp_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vsgrasp_camera PUBLIC vsgrasp_common ${OpenCV_LIBS})
 add_executable(vsgrasp-camera src/main.cpp)

@@ -19,10 +19,12 @@
 #include "vsgrasp/common/camera_model.hpp"
 #include "vsgrasp/common/pose_convert.hpp"
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
+#include "vsgrasp/sim/look_at.hpp"
 #include "vsgrasp/sim/simulator.hpp"
 
 using namespace vsgrasp;
 using clk = std::chrono::steady_clock;
+using vsgrasp::sim::look_at;
 
 namespace {
 
@@ -46,19 +48,11 @@ Eigen::Isometry3d camera_for(const Eigen::Isometry3d& wMm, double d, double tilt
   const Eigen::Vector3d x = wMm.linear().col(0), y = wMm.linear().col(1);
   const Eigen::Vector3d dir = (std::cos(tilt) * n + std::sin(tilt) * (std::cos(azimuth) * x + std::sin(azimuth) * y)).normalized();
   const Eigen::Vector3d eye = wMm.translation() + d * dir;
-  Eigen::Vector3d z = (wMm.translation() - eye).normalized();
-  Eigen::Vector3d up = std::abs(z.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
-  Eigen::Vector3d xc = z.cross(up).normalized();  // roughly "right"
-  Eigen::Vector3d yc = z.cross(xc);
-  Eigen::Matrix3d R;
-  R.col(0) = xc;
-  R.col(1) = yc;
-  R.col(2) = z;
+  Eigen::Matrix3d R = look_at(eye, wMm.translation()).linear();
   R = R * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
       Eigen::AngleAxisd(du, Eigen::Vector3d::UnitY()).toRotationMatrix() * Eigen::AngleAxisd(-dv, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T = look_at(eye, wMm.translation());
   T.linear() = R;
-  T.translation() = eye;
   return T;
 }
 

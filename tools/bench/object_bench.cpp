@@ -20,6 +20,7 @@
 #include "vsgrasp/common/pose_convert.hpp"
 #include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
 #include "vsgrasp/object_tracker/object_tracker.hpp"
+#include "vsgrasp/sim/look_at.hpp"
 #include "vsgrasp/sim/simulator.hpp"
 
 using namespace vsgrasp;
@@ -81,12 +82,7 @@ int main(int argc, char** argv) {
       const double d = 1.5 - 1.2 * a, az = az0 + 0.3 * std::sin(3 * a), e = el + 0.1 * std::sin(2 * a);
       const Eigen::Vector3d target = wMo.translation() + Eigen::Vector3d(0, 0, 0.02 * std::sin(5 * a));
       const Eigen::Vector3d eye = target + d * Eigen::Vector3d(std::cos(e) * std::cos(az), std::cos(e) * std::sin(az), std::sin(e));
-      const Eigen::Vector3d z = (target - eye).normalized(), x = z.cross(Eigen::Vector3d::UnitZ()).normalized(), y = z.cross(x);
-      Eigen::Isometry3d wMc = Eigen::Isometry3d::Identity();
-      wMc.linear().col(0) = x;
-      wMc.linear().col(1) = y;
-      wMc.linear().col(2) = z;
-      wMc.translation() = eye;
+      const Eigen::Isometry3d wMc = sim::look_at(eye, target);
       sim::ImageEffects fx;
       fx.noise_sigma = 1.5;
       cv::Mat g;

@@ -14,6 +14,7 @@
 #include "vsgrasp/common/pose_convert.hpp"
 #include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
 #include "vsgrasp/object_tracker/model_files.hpp"
+#include "vsgrasp/sim/look_at.hpp"
 #include "vsgrasp/sim/simulator.hpp"
 
 using namespace vsgrasp;
@@ -57,12 +58,7 @@ int main(int argc, char** argv) {
           const double az = 2 * M_PI * a / azimuths, e = el * M_PI / 180;
           const Eigen::Vector3d target = wMo.translation();
           const Eigen::Vector3d eye = target + d * Eigen::Vector3d(std::cos(e) * std::cos(az), std::cos(e) * std::sin(az), std::sin(e));
-          const Eigen::Vector3d z = (target - eye).normalized(), x = z.cross(Eigen::Vector3d::UnitZ()).normalized(), y = z.cross(x);
-          Eigen::Isometry3d wMc = Eigen::Isometry3d::Identity();
-          wMc.linear().col(0) = x;
-          wMc.linear().col(1) = y;
-          wMc.linear().col(2) = z;
-          wMc.translation() = eye;
+          const Eigen::Isometry3d wMc = sim::look_at(eye, target);
           const cv::Mat bgr = sim.renderer()->render_pinhole(sim.world(), wMc);
           cv::Mat gray;
           cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);

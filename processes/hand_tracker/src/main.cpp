@@ -3,17 +3,18 @@
 // newest image processed when frames queue up. Offline: --images or --video
 // with --camera writes a CSV of per-frame detections and poses.
 #include <cstdio>
-#include <fstream>
 #include <iomanip>
 #include <opencv2/imgproc.hpp>
 
-#include "vsgrasp/camera/frame_source.hpp"
+#include "vsgrasp/camera/offline_frames.hpp"
 #include "vsgrasp/common/calibration_file.hpp"
 #include "vsgrasp/common/camera_model.hpp"
 #include "vsgrasp/common/cli.hpp"
 #include "vsgrasp/common/config.hpp"
 #include "vsgrasp/common/lcm_node.hpp"
 #include "vsgrasp/common/log.hpp"
+#include "vsgrasp/common/newest_image_loop.hpp"
+#include "vsgrasp/common/pose_convert.hpp"
 #include "vsgrasp/common/shutdown.hpp"
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
 
@@ -47,49 +48,33 @@ void write_csv_row(std::ostream& os, long frame, const std::string& source, cons
 }
 
 int run_offline(HandTracker& tracker, const std::string& images, const std::string& video, const std::string& csv) {
-  camera::SourceSpec spec;
-  spec.kind = images.empty() ? camera::SourceSpec::Kind::Video : camera::SourceSpec::Kind::Images;
-  spec.location = images.empty() ? video : images;
-  camera::FrameSource src(spec);
   std::string why;
-  if (!src.open(&why)) {
+  auto os = camera::open_csv(csv, &why);
+  if (!os) {
     log_error(why);
     return 2;
   }
-  std::ofstream file;
-  if (!csv.empty()) {
-    file.open(csv);
-    if (!file) {
-      log_error(csv, ": cannot write");
-      return 2;
-    }
-  }
-  std::ostream& os = csv.empty() ? std::cout : file;
-  write_csv_header(os);
-  cv::Mat frame, gray;
+  write_csv_header(*os);
   long n = 0, tracked = 0;
-  while (!shutdown_requested()) {
-    const auto r = src.read(frame, &why);
-    if (r == camera::FrameSource::Read::End) break;
-    const std::string name = spec.kind == camera::SourceSpec::Kind::Images ? src.files()[static_cast<std::size_t>(n)] : std::to_string(n);
+  const bool ok = camera::for_each_offline_frame(images, video, [&](const camera::OfflineFrame& f) {
     tracked_pose_t m;
-    if (r == camera::FrameSource::Read::Error) {
+    if (f.gray.empty()) {
       m.status = tracked_pose_t::STATUS_LOST;
-      m.reason = why;
+      m.reason = f.error;
       m.nmarkers = 0;
       m.reprojection_error = 0;
-      m.pose.translation[0] = m.pose.translation[1] = m.pose.translation[2] = 0;
-      m.pose.quaternion[0] = 1;
-      m.pose.quaternion[1] = m.pose.quaternion[2] = m.pose.quaternion[3] = 0;
+      m.pose = identity_pose();
       m.processing_us = 0;
     } else {
-      if (frame.channels() == 3) cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
-      else gray = frame;
-      m = tracker.process(gray, n);
+      m = tracker.process(f.gray, f.index);
     }
     if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
-    write_csv_row(os, n, name, m);
+    write_csv_row(*os, f.index, f.name, m);
     ++n;
+  }, &why);
+  if (!ok) {
+    log_error(why);
+    return 2;
   }
   log_info(n, " frames, ", tracked, " tracked (", tracker.detector_name(), ")");
   return 0;
@@ -144,47 +129,21 @@ int main(int argc, char** argv) {
     return 2;
   }
   Clock clock = make_clock(common);
-  image_t latest;
-  bool have_image = false;
-  int64_t latest_recv = 0;
-  uint64_t skipped = 0, bad_info = 0, processed = 0, tracked = 0;
-  node->subscribe<camera_info_t>(image_channel + "_INFO", [&](const camera_info_t& info, const MessageInfo&) {
-    clock.observe(info.utime);
-    const camera_info_t& cur = tracker->camera();
-    const bool same = tracker->has_camera() && cur.width == info.width && cur.height == info.height &&
-                      std::equal(std::begin(cur.K), std::end(cur.K), std::begin(info.K)) && cur.distortion == info.distortion;
-    if (same) return;
-    try {
-      tracker->set_camera(info);
-      log_info("camera ", info.width, "x", info.height, " fx ", info.K[0], " (", info.distortion_model, ")");
-    } catch (const std::exception& e) {
-      if (++bad_info <= 5) log_warn("ignoring CAMERA_BOTTOM_INFO: ", e.what());
-    }
-  });
-  node->subscribe<image_t>(image_channel, [&](const image_t& img, const MessageInfo& info) {
-    clock.observe(img.utime);
-    if (have_image) ++skipped;  // an older frame nobody processed: dropped, never acted on late
-    latest = img;
-    latest_recv = info.recv_utime;
-    have_image = true;
-  });
+  uint64_t tracked = 0, processed = 0;
   log_info("detector ", tracker->detector_name(), ", LCM ", node->url());
-  while (!shutdown_requested()) {
-    if (node->handle(0.1) < 0) continue;
-    while (node->handle(0) > 0) {  // drain: only the newest frame is worth processing
-    }
-    if (!have_image) continue;
-    have_image = false;
-    tracked_pose_t m = tracker->process(latest);
-    m.utime = clock.is_sim() ? std::max(clock.now(), latest.utime) : wall_utime();
-    m.processing_us = wall_utime() - latest_recv;  // receipt to publication
-    node->publish(out_channel, m);
-    ++processed;
-    if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
-    if (processed % 300 == 0)
-      log_info(processed, " frames, ", tracked, " tracked, ", skipped, " skipped as stale, ", node->total_rejected(),
-               " rejected messages");
-  }
+  const NewestImageStats st = run_newest_image_loop(
+      *node, image_channel, clock, [&](const camera_info_t& info) { tracker->set_camera(info); },
+      [&](const image_t& img, int64_t recv_utime) {
+        tracked_pose_t m = tracker->process(img);
+        m.utime = clock.is_sim() ? std::max(clock.now(), img.utime) : wall_utime();
+        m.processing_us = wall_utime() - recv_utime;  // receipt to publication
+        node->publish(out_channel, m);
+        ++processed;
+        if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
+        if (processed % 300 == 0)
+          log_info(processed, " frames, ", tracked, " tracked, ", node->total_rejected(), " rejected messages");
+      });
+  const uint64_t skipped = st.skipped;
   log_info(processed, " frames, ", tracked, " tracked, ", skipped, " skipped as stale");
   return 0;
 }

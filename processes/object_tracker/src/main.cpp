@@ -3,11 +3,10 @@
 // newest image processed. Offline: --images or --video with --model,
 // --config, --camera (or the <camera> of a ViSP config) and --init-pose,
 // writing a CSV of per-frame pose and status.
-#include <fstream>
 #include <iomanip>
 #include <opencv2/imgproc.hpp>
 
-#include "vsgrasp/camera/frame_source.hpp"
+#include "vsgrasp/camera/offline_frames.hpp"
 #include "vsgrasp/common/calibration_file.hpp"
 #include "vsgrasp/common/camera_model.hpp"
 #include "vsgrasp/common/cli.hpp"
@@ -15,6 +14,7 @@
 #include "vsgrasp/common/image_convert.hpp"
 #include "vsgrasp/common/lcm_node.hpp"
 #include "vsgrasp/common/log.hpp"
+#include "vsgrasp/common/newest_image_loop.hpp"
 #include "vsgrasp/common/pose_convert.hpp"
 #include "vsgrasp/common/shutdown.hpp"
 #include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
@@ -99,60 +99,47 @@ int main(int argc, char** argv) {
   }
 
   if (!images.empty() || !video.empty()) {
-    camera::SourceSpec spec;
-    spec.kind = images.empty() ? camera::SourceSpec::Kind::Video : camera::SourceSpec::Kind::Images;
-    spec.location = images.empty() ? video : images;
-    camera::FrameSource src(spec);
-    std::string why;
-    if (!src.open(&why)) {
-      log_error(why);
-      return 2;
-    }
     if (!initial && !auto_init) {
       log_error("offline mode needs --init-pose FILE or --auto-init");
       return 2;
     }
-    std::ofstream file;
-    if (!csv.empty()) {
-      file.open(csv);
-      if (!file) {
-        log_error(csv, ": cannot write");
-        return 2;
-      }
+    std::string why;
+    auto os = camera::open_csv(csv, &why);
+    if (!os) {
+      log_error(why);
+      return 2;
     }
-    std::ostream& os = csv.empty() ? std::cout : file;
-    os << "frame,source,status,reason,projection_error_deg,edge_features,klt_features,tx,ty,tz,tux,tuy,tuz,processing_us\n";
-    cv::Mat frame, gray;
+    *os << "frame,source,status,reason,projection_error_deg,edge_features,klt_features,tx,ty,tz,tux,tuy,tuz,processing_us\n";
     long n = 0, tracked = 0;
-    while (!shutdown_requested()) {
-      const auto r = src.read(frame, &why);
-      if (r == camera::FrameSource::Read::End) break;
-      if (r == camera::FrameSource::Read::Error) {
-        log_warn(why);
-        ++n;
-        continue;
+    std::string fatal;
+    const bool ok = camera::for_each_offline_frame(images, video, [&](const camera::OfflineFrame& f) {
+      ++n;
+      if (!fatal.empty()) return;
+      if (f.gray.empty()) {
+        log_warn(f.error);
+        return;
       }
-      if (frame.channels() == 3) cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
-      else gray = frame;
       if (!tracker->has_camera()) {
         try {
-          auto c = camera_from_tracker_config(params.config, gray.cols, gray.rows);
+          auto c = camera_from_tracker_config(params.config, f.gray.cols, f.gray.rows);
           if (!c) {
-            log_error("no --camera and no <camera> in ", params.config);
-            return 2;
+            fatal = "no --camera and no <camera> in " + params.config;
+            return;
           }
           tracker->set_camera(*c);
         } catch (const std::exception& e) {
-          log_error(e.what());
-          return 2;
+          fatal = e.what();
+          return;
         }
       }
-      if (n == 0 && initial) tracker->init_from_pose(gray, *initial);
-      const tracked_pose_t m = tracker->process(gray, n * 33333);
+      if (f.index == 0 && initial) tracker->init_from_pose(f.gray, *initial);
+      const tracked_pose_t m = tracker->process(f.gray, f.index * 33333);
       if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
-      const std::string name = spec.kind == camera::SourceSpec::Kind::Images ? src.files()[static_cast<std::size_t>(n)] : std::to_string(n);
-      csv_row(os, n, name, m);
-      ++n;
+      csv_row(*os, f.index, f.name, m);
+    }, &why);
+    if (!ok || !fatal.empty()) {
+      log_error(ok ? fatal : why);
+      return 2;
     }
     log_info(n, " frames, ", tracked, " tracked (", tracker->features_name(), ")");
     return 0;
@@ -166,52 +153,28 @@ int main(int argc, char** argv) {
     return 2;
   }
   Clock clock = make_clock(common);
-  image_t latest;
-  bool have_image = false, need_init = initial.has_value();
-  int64_t latest_recv = 0;
-  uint64_t skipped = 0, processed = 0, tracked = 0;
-  node->subscribe<camera_info_t>(image_channel + "_INFO", [&](const camera_info_t& info, const MessageInfo&) {
-    clock.observe(info.utime);
-    const camera_info_t& cur = tracker->camera();
-    if (tracker->has_camera() && cur.width == info.width && cur.height == info.height &&
-        std::equal(std::begin(cur.K), std::end(cur.K), std::begin(info.K)) && cur.distortion == info.distortion)
-      return;
-    try {
-      tracker->set_camera(info);
-      log_info("camera ", info.width, "x", info.height, " fx ", info.K[0], " (", info.distortion_model, ")");
-    } catch (const std::exception& e) {
-      log_warn("ignoring CAMERA_BOTTOM_INFO: ", e.what());
-    }
-  });
-  node->subscribe<image_t>(image_channel, [&](const image_t& img, const MessageInfo& info) {
-    clock.observe(img.utime);
-    if (have_image) ++skipped;
-    latest = img;
-    latest_recv = info.recv_utime;
-    have_image = true;
-  });
+  bool need_init = initial.has_value();
+  uint64_t processed = 0, tracked = 0;
   log_info("features ", tracker->features_name(), ", LCM ", node->url());
-  while (!shutdown_requested()) {
-    if (node->handle(0.1) < 0) continue;
-    while (node->handle(0) > 0) {
-    }
-    if (!have_image) continue;
-    have_image = false;
-    if (need_init && tracker->has_camera()) {
-      try {
-        tracker->init_from_pose(to_gray_mat(latest), *initial);
-        need_init = false;
-      } catch (const std::exception& e) {
-        log_warn("initial pose: ", e.what());
-      }
-    }
-    tracked_pose_t m = tracker->process(latest);
-    m.utime = clock.is_sim() ? std::max(clock.now(), latest.utime) : wall_utime();
-    m.processing_us = wall_utime() - latest_recv;
-    node->publish(out_channel, m);
-    ++processed;
-    if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
-  }
+  const NewestImageStats st = run_newest_image_loop(
+      *node, image_channel, clock, [&](const camera_info_t& info) { tracker->set_camera(info); },
+      [&](const image_t& img, int64_t recv_utime) {
+        if (need_init && tracker->has_camera()) {
+          try {
+            tracker->init_from_pose(to_gray_mat(img), *initial);
+            need_init = false;
+          } catch (const std::exception& e) {
+            log_warn("initial pose: ", e.what());
+          }
+        }
+        tracked_pose_t m = tracker->process(img);
+        m.utime = clock.is_sim() ? std::max(clock.now(), img.utime) : wall_utime();
+        m.processing_us = wall_utime() - recv_utime;
+        node->publish(out_channel, m);
+        ++processed;
+        if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
+      });
+  const uint64_t skipped = st.skipped;
   log_info(processed, " frames, ", tracked, " tracked, ", skipped, " skipped as stale");
   return 0;
 }

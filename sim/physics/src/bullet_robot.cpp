@@ -2,6 +2,8 @@
 
 #include <urdf_model/model.h>
 
+#include "vsgrasp/robot_model/urdf_pose.hpp"
+
 #include <cmath>
 #include <algorithm>
 #include <deque>
@@ -32,12 +34,6 @@ btQuaternion bt_quat(const Eigen::Matrix3d& R) {
   return btQuaternion(q.x(), q.y(), q.z(), q.w());
 }
 
-Eigen::Isometry3d pose_of(const urdf::Pose& p) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  return T;
-}
 
 // Everything gathered for one Bullet link (or the base, index 0).
 struct LinkBuild {
@@ -69,7 +65,7 @@ bool subtree_physical(const urdf::Link& l) {
 void add_mass(LinkBuild& b, const urdf::Link& l, const Eigen::Isometry3d& link_M_member) {
   if (!l.inertial || l.inertial->mass <= 0) return;
   const auto& in = *l.inertial;
-  const Eigen::Isometry3d Ti = link_M_member * pose_of(in.origin);
+  const Eigen::Isometry3d Ti = link_M_member * urdf_pose(in.origin);
   Eigen::Matrix3d I;
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   const Eigen::Matrix3d Ir = Ti.linear() * I * Ti.linear().transpose();
@@ -125,7 +121,7 @@ BulletRobot::BulletRobot(std::shared_ptr<const RobotModel> model, btMultiBodyDyn
       b.members.emplace_back(it.link->name, it.owner_M_link);
       add_mass(b, *it.link, it.owner_M_link);
       for (const auto& c : it.link->collision_array)
-        if (c && c->geometry) b.shapes.push_back({it.link->name, it.owner_M_link * pose_of(c->origin), c->geometry});
+        if (c && c->geometry) b.shapes.push_back({it.link->name, it.owner_M_link * urdf_pose(c->origin), c->geometry});
     }
     for (const auto& child : it.link->child_links) {
       const JointInfo& j = *model_->parent_joint(child->name);

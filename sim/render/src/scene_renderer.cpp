@@ -2,6 +2,8 @@
 
 #include <urdf_model/model.h>
 
+#include "vsgrasp/robot_model/urdf_pose.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "vsgrasp/sim/sim_world.hpp"
@@ -10,12 +12,6 @@
 namespace vsgrasp::sim {
 
 namespace {
-Eigen::Isometry3d pose_of(const urdf::Pose& p) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  return T;
-}
 Eigen::Isometry3d at(double x, double y, double z) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = Eigen::Vector3d(x, y, z);
@@ -47,7 +43,7 @@ SceneRenderer::SceneRenderer(std::shared_ptr<const RobotModel> model, const std:
       if (!v || !v->geometry) continue;
       Visual vis;
       vis.link = name;
-      vis.link_M_visual = pose_of(v->origin);
+      vis.link_M_visual = urdf_pose(v->origin);
       if (v->material) {
         const auto& c = v->material->color;
         vis.material.color = Eigen::Vector4f(c.r, c.g, c.b, c.a);

@@ -2,6 +2,8 @@
 
 #include <urdf_parser/urdf_parser.h>
 
+#include "vsgrasp/robot_model/urdf_pose.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -9,14 +11,6 @@
 
 namespace vsgrasp {
 
-namespace {
-Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  return T;
-}
-}  // namespace
 
 Eigen::Isometry3d to_isometry(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -66,7 +60,7 @@ std::shared_ptr<const RobotModel> RobotModel::from_string(const std::string& xml
     j.name = uj.name;
     j.parent_link = uj.parent_link_name;
     j.child_link = uj.child_link_name;
-    j.origin = to_isometry(uj.parent_to_joint_origin_transform);
+    j.origin = urdf_pose(uj.parent_to_joint_origin_transform);
     Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
     switch (uj.type) {
       case urdf::Joint::REVOLUTE: j.type = JointInfo::Type::Revolute; break;
