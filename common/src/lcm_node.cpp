@@ -30,6 +30,15 @@ LcmNode::LcmNode(const std::string& url) : url_(url.empty() ? default_lcm_url() 
 
 LcmNode::~LcmNode() = default;
 
+std::unique_ptr<LcmNode> open_lcm_node(const std::string& url) {
+  try {
+    return std::make_unique<LcmNode>(url);
+  } catch (const LcmError& e) {
+    log_error(e.what());
+    return nullptr;
+  }
+}
+
 bool LcmNode::publish_raw(const std::string& channel, const void* data, std::size_t size) {
   if (lcm_->publish(channel, data, static_cast<unsigned int>(size)) != 0)
     return publish_failed(channel, "lcm publish failed");

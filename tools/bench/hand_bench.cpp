@@ -76,11 +76,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(1);
 
-  sim::SimulatorOptions o;
-  o.urdf = models + "/pepper.urdf";
-  o.box_texture = models + "/box_texture.png";
-  o.plate_layout = models + "/hand_plate.yaml";
-  o.camera_spec = sim::pepper_camera(true);
+  const sim::SimulatorOptions o = sim::options_for_models(models, true);
   sim::Simulator sim(o, {});
   const HandPlateLayout layout = load_hand_plate_layout(o.plate_layout);
   const camera_info_t info = sim::camera_info_of(o.camera_spec);

@@ -33,11 +33,7 @@ int main(int argc, char** argv) {
   if (out.empty()) out = models + "/box_keypoints.bin";
 
   try {
-    sim::SimulatorOptions o;
-    o.urdf = models + "/pepper.urdf";
-    o.box_texture = models + "/box_texture.png";
-    o.plate_layout = models + "/hand_plate.yaml";
-    o.camera_spec = sim::pepper_camera(false);
+    const sim::SimulatorOptions o = sim::options_for_models(models, false);
     sim::Simulator sim(o, {});
     sim::Scenario s;
     s.robot_x = -1.5;  // out of the way

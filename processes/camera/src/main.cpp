@@ -75,13 +75,8 @@ int main(int argc, char** argv) {
   }
   if (!have_info) log_warn("no --camera calibration: CAMERA_BOTTOM_INFO is not published, trackers will not run");
 
-  std::unique_ptr<LcmNode> node;
-  try {
-    node = std::make_unique<LcmNode>(common.lcm_url);
-  } catch (const LcmError& e) {
-    log_error(e.what());
-    return 2;
-  }
+  const std::unique_ptr<LcmNode> node = open_lcm_node(common.lcm_url);
+  if (!node) return 2;
 
   camera_status_t status;
   status.source = std::string(kind_name(spec.kind)) + " " + spec.location;

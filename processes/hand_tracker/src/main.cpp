@@ -121,13 +121,8 @@ int main(int argc, char** argv) {
     return run_offline(*tracker, images, video, csv);
   }
 
-  std::unique_ptr<LcmNode> node;
-  try {
-    node = std::make_unique<LcmNode>(common.lcm_url);
-  } catch (const LcmError& e) {
-    log_error(e.what());
-    return 2;
-  }
+  const std::unique_ptr<LcmNode> node = open_lcm_node(common.lcm_url);
+  if (!node) return 2;
   Clock clock = make_clock(common);
   uint64_t tracked = 0, processed = 0;
   log_info("detector ", tracker->detector_name(), ", LCM ", node->url());

@@ -145,13 +145,8 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  std::unique_ptr<LcmNode> node;
-  try {
-    node = std::make_unique<LcmNode>(common.lcm_url);
-  } catch (const LcmError& e) {
-    log_error(e.what());
-    return 2;
-  }
+  const std::unique_ptr<LcmNode> node = open_lcm_node(common.lcm_url);
+  if (!node) return 2;
   Clock clock = make_clock(common);
   bool need_init = initial.has_value();
   uint64_t processed = 0, tracked = 0;

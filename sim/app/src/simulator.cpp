@@ -30,6 +30,15 @@ CameraSpec pepper_camera(bool distortion) {
   return c;
 }
 
+SimulatorOptions options_for_models(const std::string& dir, bool distortion) {
+  SimulatorOptions o;
+  o.urdf = dir + "/pepper.urdf";
+  o.box_texture = dir + "/box_texture.png";
+  o.plate_layout = dir + "/hand_plate.yaml";
+  o.camera_spec = pepper_camera(distortion);
+  return o;
+}
+
 camera_info_t camera_info_of(const CameraSpec& s) {
   return make_camera_info(s.pinhole.width, s.pinhole.height, s.pinhole.fx, s.pinhole.fy, s.pinhole.cx, s.pinhole.cy,
                           s.distortion, s.link);

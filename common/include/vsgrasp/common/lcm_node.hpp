@@ -130,4 +130,7 @@ class LcmNode {
   bool stop_ = false;
 };
 
+// Opens a node, or logs why not and returns null (mains then exit 2).
+std::unique_ptr<LcmNode> open_lcm_node(const std::string& url);
+
 }  // namespace vsgrasp

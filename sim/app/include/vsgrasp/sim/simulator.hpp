@@ -40,6 +40,10 @@ struct SimulatorOptions {
   int64_t start_utime = 1000000;
 };
 
+// Options with the URDF, box texture and plate layout of a models folder and
+// Pepper's camera (with or without its lens distortion).
+SimulatorOptions options_for_models(const std::string& models_dir, bool distortion = true);
+
 // The published calibration of Pepper's bottom camera at 640x480 (DESIGN.md).
 CameraSpec pepper_camera(bool distortion = true);
 camera_info_t camera_info_of(const CameraSpec& spec);
