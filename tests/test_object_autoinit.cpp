@@ -17,12 +17,7 @@ using namespace vsgrasp::test;
 
 namespace {
 sim::SimulatorOptions sim_options() {
-  sim::SimulatorOptions o;
-  o.urdf = source_path("models/pepper.urdf");
-  o.box_texture = source_path("models/box_texture.png");
-  o.plate_layout = source_path("models/hand_plate.yaml");
-  o.camera_spec = sim::pepper_camera(true);
-  return o;
+  return sim::options_for_models(source_path("models"), true);
 }
 std::unique_ptr<object::ObjectTracker> make_tracker(std::shared_ptr<object::KeypointInitialiser> kp) {
   object::ObjectTrackerParams p;

@@ -13,12 +13,8 @@ using namespace vsgrasp::sim;
 
 namespace {
 SimulatorOptions options(bool camera) {
-  SimulatorOptions o;
-  o.urdf = test::source_path("models/pepper.urdf");
-  o.box_texture = test::source_path("models/box_texture.png");
-  o.plate_layout = test::source_path("models/hand_plate.yaml");
+  SimulatorOptions o = options_for_models(test::source_path("models"), true);
   o.camera = camera;
-  o.camera_spec = pepper_camera(true);
   return o;
 }
 joint_command_t arm_command(const std::map<std::string, double>& v, int64_t source = 0) {
