@@ -231,6 +231,7 @@ int main(int argc, char** argv) {
           const auto t0 = clk::now();
           tr.process(gray, 0);
           t_track.push_back(std::chrono::duration<double, std::milli>(clk::now() - t0).count());
+          if (t_track.back() > 20) break;  // a slow detector fell back to a full search: timed once
         }
       }
       full_ms[v.condition].push_back(pct(t_full, 0.5));
