@@ -13,6 +13,7 @@
 #include <cstring>
 #include <map>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -121,6 +122,8 @@ int main(int argc, char** argv) {
         if (m.status != tracked_pose_t::STATUS_TRACKING) {
           ++lost;
           if (!seq[f].occluded) ++lost_visible;
+          if (verbose && seq[f].distance < 0.55 && m.reason == "looking for the object" && !seq[f].occluded)
+            cv::imwrite("/tmp/ob_" + std::to_string(f) + ".png", seq[f].gray);
           if (verbose) std::fprintf(stderr, "%s frame %zu d=%.2f: %s\n", modes[mi].c_str(), f, seq[f].distance, m.reason.c_str());
           if (!tr.initialised()) init_ms.push_back(ms);
           continue;

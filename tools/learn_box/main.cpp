@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   CLI::App app("vsgrasp-learn-box: learn the box keypoints for automatic initialisation");
   std::string models = VSGRASP_MODELS_DIR, out;
   int azimuths = 16;
-  std::vector<double> distances = {0.4, 0.7, 1.0}, elevations = {25, 50};
+  std::vector<double> distances = {0.4, 0.7, 1.0, 1.4}, elevations = {25, 50};
   app.add_option("--models", models)->capture_default_str();
   app.add_option("--out", out, "learning data (default MODELS/box_keypoints.bin)");
   app.add_option("--azimuths", azimuths)->capture_default_str();

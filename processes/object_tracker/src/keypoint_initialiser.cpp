@@ -1,5 +1,6 @@
 #include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
@@ -48,12 +49,39 @@ std::size_t KeypointInitialiser::learn(const vpImage<unsigned char>& I, const vp
   return keypoints.size();
 }
 
+namespace {
+// A dim image (the box on its shadow side, a dark room) stretched to the full
+// grey range between its 1st and 99th percentiles, so that keypoint
+// detection thresholds see the contrast that is there.
+vpImage<unsigned char> stretched(const vpImage<unsigned char>& I) {
+  long hist[256] = {0};
+  const unsigned n = I.getSize();
+  for (unsigned i = 0; i < n; i += 7) ++hist[I.bitmap[i]];
+  long total = 0;
+  for (long h : hist) total += h;
+  int lo = 0, hi = 255;
+  for (long acc = 0; lo < 255 && (acc += hist[lo]) < total / 100; ++lo) {
+  }
+  for (long acc = 0; hi > 0 && (acc += hist[hi]) < total / 100; --hi) {
+  }
+  vpImage<unsigned char> out(I.getHeight(), I.getWidth());
+  if (hi - lo < 8 || (lo <= 5 && hi >= 250)) {
+    out = I;
+    return out;
+  }
+  unsigned char lut[256];
+  for (int v = 0; v < 256; ++v) lut[v] = static_cast<unsigned char>(std::clamp((v - lo) * 255 / (hi - lo), 0, 255));
+  for (unsigned i = 0; i < n; ++i) out.bitmap[i] = lut[I.bitmap[i]];
+  return out;
+}
+}  // namespace
+
 std::optional<vpHomogeneousMatrix> KeypointInitialiser::detect(const vpImage<unsigned char>& I, const vpCameraParameters& cam) {
   inliers_ = 0;
   if (reference_ == 0) return std::nullopt;
   vpHomogeneousMatrix cMo;
   double error = 0, elapsed = 0;
-  if (!kp_->matchPoint(I, cam, cMo, error, elapsed)) return std::nullopt;
+  if (!kp_->matchPoint(stretched(I), cam, cMo, error, elapsed)) return std::nullopt;
   inliers_ = kp_->getRansacInliers().size();
   const double z = cMo[2][3], d = cMo.getTranslationVector().frobeniusNorm();
   if (inliers_ < static_cast<std::size_t>(params_.min_inliers) || !(z > 0) || d < params_.min_distance || d > params_.max_distance)
