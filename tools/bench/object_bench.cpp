@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
   app.add_option("--frames", frames, "frames per trajectory")->capture_default_str();
   bool verbose = false;
   app.add_flag("--verbose", verbose, "print why frames were lost (stderr)");
+  std::string dump;
+  app.add_option("--dump", dump, "write the near frames where re-initialisation failed to this folder");
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(1);
 
@@ -122,8 +124,8 @@ int main(int argc, char** argv) {
         if (m.status != tracked_pose_t::STATUS_TRACKING) {
           ++lost;
           if (!seq[f].occluded) ++lost_visible;
-          if (verbose && seq[f].distance < 0.55 && m.reason == "looking for the object" && !seq[f].occluded)
-            cv::imwrite("/tmp/ob_" + std::to_string(f) + ".png", seq[f].gray);
+          if (!dump.empty() && seq[f].distance < 0.6 && m.status == tracked_pose_t::STATUS_INITIALISING && !seq[f].occluded)
+            cv::imwrite(dump + "/" + modes[mi] + "_" + std::to_string(f) + ".png", seq[f].gray);
           if (verbose) std::fprintf(stderr, "%s frame %zu d=%.2f: %s\n", modes[mi].c_str(), f, seq[f].distance, m.reason.c_str());
           if (!tr.initialised()) init_ms.push_back(ms);
           continue;
