@@ -143,7 +143,8 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
   else if (features < params_.min_features) why = std::to_string(features) + " features, fewer than " + std::to_string(params_.min_features);
   // ViSP's projection error is measured on the moving edges: it means
   // nothing (it reads 90) for the KLT-only tracker.
-  else if (params_.features != "klt" && projection_error_ > params_.max_projection_error_deg)
+  else if (params_.features != "klt" &&
+           projection_error_ > (reinit ? params_.max_init_projection_error_deg : params_.max_projection_error_deg))
     why = "projection error " + std::to_string(projection_error_) + " deg above " + std::to_string(params_.max_projection_error_deg);
   else if (last_) {
     const double dt = std::max(0.0, (utime - last_->utime) * 1e-6);

@@ -18,7 +18,7 @@ struct InitialiserParams {
   // few repeatable points on it at that scale.
   std::string detector = "SIFT", extractor = "SIFT", matcher = "BruteForce";
   int max_features = 4000;
-  int min_inliers = 15;
+  int min_inliers = 20;
   double ransac_reprojection_px = 4.0;
   int ransac_iterations = 500;
   double min_distance = 0.1, max_distance = 3.0;  // m, plausible camera-to-object range

@@ -25,6 +25,7 @@ struct ObjectTrackerParams {
   std::string config;               // ViSP tracker .xml
   std::string features = "edge+klt";  // "edge", "klt" or "edge+klt"
   double max_projection_error_deg = 35;  // ViSP's projection error, 0..90 deg
+  double max_init_projection_error_deg = 20;  // stricter on the frame of a (re)initialisation
   int min_features = 25;            // moving-edge sites + KLT points
   double max_speed = 0.8;           // m/s of the object relative to the camera
   double max_angular_speed = 2.5;   // rad/s
