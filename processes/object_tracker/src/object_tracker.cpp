@@ -158,8 +158,11 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
     return done(make(utime, tracked_pose_t::STATUS_LOST, why));
   }
   last_ = Last{cMo_, utime};
-  tracked_pose_t m = make(utime, tracked_pose_t::STATUS_TRACKING, reinit ? "" : "");
-  return done(m);
+  // A fresh (re)initialisation is only believed once the next frame has
+  // tracked on from it within the jump bounds: a wrong keypoint pose rarely
+  // survives that, and is never published as TRACKING.
+  if (reinit) return done(make(utime, tracked_pose_t::STATUS_INITIALISING, "initialised, verifying on the next frame"));
+  return done(make(utime, tracked_pose_t::STATUS_TRACKING, ""));
 }
 
 }  // namespace vsgrasp::object
