@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <numeric>
 #include <opencv2/highgui.hpp>
 #include <thread>
@@ -28,6 +29,21 @@ namespace {
 std::string default_models_dir() {
   const char* env = std::getenv("VSGRASP_MODELS");
   return env && *env ? env : VSGRASP_MODELS_DIR;
+}
+
+// The simulator's outputs on their LCM channels; each image also goes to
+// on_image (the window) if given.
+SimOutputs lcm_outputs(LcmNode& node, std::function<void(const image_t&)> on_image = nullptr) {
+  SimOutputs out;
+  out.camera = [&node, on_image](const image_t& img, const camera_info_t& info) {
+    node.publish("CAMERA_BOTTOM", img);
+    node.publish("CAMERA_BOTTOM_INFO", info);
+    if (on_image) on_image(img);
+  };
+  out.robot_state = [&node](const joint_state_t& m) { node.publish("ROBOT_STATE", m); };
+  out.truth = [&node](const sim_truth_t& m) { node.publish("SIM_TRUTH", m); };
+  out.status = [&node](const sim_status_t& m) { node.publish("SIM_STATUS", m); };
+  return out;
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -84,16 +100,7 @@ int run_bench(const SimulatorOptions& base_opts, const std::string& url, int fra
       while (!stop) node.handle(0.05);
     });
     LcmNode node(url);
-    std::unique_ptr<Simulator> s;
-    SimOutputs out;
-    out.camera = [&](const image_t& img, const camera_info_t& info) {
-      node.publish("CAMERA_BOTTOM", img);
-      node.publish("CAMERA_BOTTOM_INFO", info);
-    };
-    out.robot_state = [&](const joint_state_t& m) { node.publish("ROBOT_STATE", m); };
-    out.truth = [&](const sim_truth_t& m) { node.publish("SIM_TRUTH", m); };
-    out.status = [&](const sim_status_t& m) { node.publish("SIM_STATUS", m); };
-    s = std::make_unique<Simulator>(opts, out);
+    auto s = std::make_unique<Simulator>(opts, lcm_outputs(node));
     node.subscribe<joint_command_t>("ARM_COMMAND", [&](const joint_command_t& c, const MessageInfo&) { s->on_arm_command(c); });
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // consumer subscribed
     const auto t0 = clk::now();
@@ -199,18 +206,10 @@ int main(int argc, char** argv) {
     if (bench) return run_bench(opts, common.lcm_url, bench_frames);
 
     LcmNode node(common.lcm_url);
-    std::unique_ptr<Simulator> sim;
     cv::Mat last_view;
-    SimOutputs out;
-    out.camera = [&](const image_t& img, const camera_info_t& info) {
-      node.publish("CAMERA_BOTTOM", img);
-      node.publish("CAMERA_BOTTOM_INFO", info);
-      if (window) last_view = to_bgr_mat(img);
-    };
-    out.robot_state = [&](const joint_state_t& m) { node.publish("ROBOT_STATE", m); };
-    out.truth = [&](const sim_truth_t& m) { node.publish("SIM_TRUTH", m); };
-    out.status = [&](const sim_status_t& m) { node.publish("SIM_STATUS", m); };
-    sim = std::make_unique<Simulator>(opts, out);
+    auto sim = std::make_unique<Simulator>(
+        opts, lcm_outputs(node, window ? std::function<void(const image_t&)>([&](const image_t& img) { last_view = to_bgr_mat(img); })
+                                       : nullptr));
     if (seed != 0 || randomise) {
       sim_control_t c;
       c.command = sim_control_t::COMMAND_RESET;

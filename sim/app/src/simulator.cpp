@@ -89,48 +89,24 @@ void Simulator::reset(const Scenario& scenario, int64_t seed) {
   base_.reset();
   hand_.reset(world_->hand_target());
   monitor_.reset();
-  std::vector<std::string> sensed = reported_;
-  sensor_.reset(sensed, scenario.calibration_sigma, scenario.encoder_noise, static_cast<uint64_t>(seed));
+  sensor_.reset(reported_, scenario.calibration_sigma, scenario.encoder_noise, static_cast<uint64_t>(seed));
   image_rng_ = cv::RNG(static_cast<uint64_t>(seed) * 7919 + 17);
   if (renderer_) renderer_->set_plate_kind(scenario.hand_plate);
   message_ = "reset, seed " + std::to_string(seed);
 }
 
-bool Simulator::on_arm_command(const joint_command_t& cmd) {
+template <class Gate, class Msg>
+bool Simulator::accept(Gate& gate, const Msg& cmd, const char* channel) {
   std::string why;
-  if (!arm_->accept(cmd, utime(), &why)) {
-    message_ = "ARM_COMMAND rejected: " + why;
-    return false;
-  }
-  return true;
+  if (gate.accept(cmd, utime(), &why)) return true;
+  message_ = std::string(channel) + " rejected: " + why;
+  return false;
 }
 
-bool Simulator::on_head_command(const joint_command_t& cmd) {
-  std::string why;
-  if (!head_->accept(cmd, utime(), &why)) {
-    message_ = "HEAD_COMMAND rejected: " + why;
-    return false;
-  }
-  return true;
-}
-
-bool Simulator::on_base_command(const base_command_t& cmd) {
-  std::string why;
-  if (!base_.accept(cmd, utime(), &why)) {
-    message_ = "BASE_COMMAND rejected: " + why;
-    return false;
-  }
-  return true;
-}
-
-bool Simulator::on_hand_command(const hand_command_t& cmd) {
-  std::string why;
-  if (!hand_.accept(cmd, utime(), &why)) {
-    message_ = "HAND_COMMAND rejected: " + why;
-    return false;
-  }
-  return true;
-}
+bool Simulator::on_arm_command(const joint_command_t& cmd) { return accept(*arm_, cmd, "ARM_COMMAND"); }
+bool Simulator::on_head_command(const joint_command_t& cmd) { return accept(*head_, cmd, "HEAD_COMMAND"); }
+bool Simulator::on_base_command(const base_command_t& cmd) { return accept(base_, cmd, "BASE_COMMAND"); }
+bool Simulator::on_hand_command(const hand_command_t& cmd) { return accept(hand_, cmd, "HAND_COMMAND"); }
 
 bool Simulator::on_control(const sim_control_t& msg, std::string* why) {
   switch (msg.command) {

@@ -152,18 +152,14 @@ cv::Mat SceneRenderer::render_pinhole(const SimWorld& world, const Eigen::Isomet
 cv::Mat SceneRenderer::render_pinhole(const SimWorld& world) { return render_pinhole(world, world.link_pose(camera_.link)); }
 
 cv::Mat SceneRenderer::render(const SimWorld& world, const ImageEffects& effects, cv::RNG& rng) {
-  cv::Mat img = lens_.apply(render_pinhole(world));
-  apply_effects(img, effects, noise_, rng);
-  return img;
+  return render(world, world.link_pose(camera_.link), effects, rng);
 }
 
-}  // namespace vsgrasp::sim
-
-namespace vsgrasp::sim {
 cv::Mat SceneRenderer::render(const SimWorld& world, const Eigen::Isometry3d& world_M_camera, const ImageEffects& effects,
                               cv::RNG& rng) {
   cv::Mat img = lens_.apply(render_pinhole(world, world_M_camera));
   apply_effects(img, effects, noise_, rng);
   return img;
 }
+
 }  // namespace vsgrasp::sim

@@ -103,6 +103,8 @@ class Simulator {
  private:
   void publish_frame();
   void capture();
+  template <class Gate, class Msg>
+  bool accept(Gate& gate, const Msg& cmd, const char* channel);
 
   SimulatorOptions options_;
   SimOutputs out_;
