@@ -1,0 +1,31 @@
+#pragma once
+// The edges of a ViSP .cao CAD model (V1), for drawing: 3D points and the
+// unique segments between them (lines, the sides of faces from lines and from
+// points, cylinder axes, circles sampled as polygons).
+#include <opencv2/core.hpp>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vsgrasp::viewer {
+
+class CaoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct CaoModel {
+  std::vector<cv::Point3d> points;              // object frame (m)
+  std::vector<std::pair<int, int>> edges;       // indices into points, each edge once
+  // The corners of the model (its declared 3D points, before circle samples).
+  int declared_points = 0;
+};
+
+// Parses .cao text; `name` is used in error messages ("name:line: what").
+// '#' starts a comment; attributes such as name=... on a face line are ignored.
+CaoModel parse_cao(const std::string& text, const std::string& name = "cao");
+// Reads and parses a file; throws CaoError naming the file and line.
+CaoModel load_cao(const std::string& path);
+
+}  // namespace vsgrasp::viewer
