@@ -1,3 +1,5 @@
 add_subdirectory(make_box_model)
 add_subdirectory(learn_box)
 add_subdirectory(bench)
+add_subdirectory(viewer)
+add_subdirectory(procman)
