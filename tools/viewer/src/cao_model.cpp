@@ -1,8 +1,9 @@
 #include "vsgrasp/viewer/cao_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <set>
+#include <map>
 #include <sstream>
 
 namespace vsgrasp::viewer {
@@ -73,11 +74,16 @@ CaoModel parse_cao(const std::string& text, const std::string& name) {
   tk.i = 1;
 
   CaoModel m;
-  std::set<std::pair<int, int>> seen;
-  auto add_edge = [&](int a, int b) {
+  std::map<std::pair<int, int>, int> edge_index;
+  auto add_edge = [&](int a, int b, int face = -1) {
     if (a == b) return;
     const auto key = std::minmax(a, b);
-    if (seen.insert(key).second) m.edges.emplace_back(a, b);
+    auto [it, fresh] = edge_index.emplace(key, static_cast<int>(m.edges.size()));
+    if (fresh) {
+      m.edges.emplace_back(a, b);
+      m.edge_faces.emplace_back();
+    }
+    if (face >= 0) m.edge_faces[static_cast<std::size_t>(it->second)].push_back(face);
   };
 
   const int np = tk.count("the number of 3D points");
@@ -100,10 +106,15 @@ CaoModel parse_cao(const std::string& text, const std::string& name) {
   const int nfl = tk.count("the number of faces from lines");
   for (int k = 0; k < nfl; ++k) {
     const int c = tk.count("the number of lines of a face");
+    const int face = static_cast<int>(m.faces.size());
+    std::vector<int> loop;
     for (int j = 0; j < c; ++j) {
       const auto& l = lines[static_cast<std::size_t>(tk.index("a line index", nl))];
-      add_edge(l.first, l.second);
+      add_edge(l.first, l.second, face);
+      for (int q : {l.first, l.second})
+        if (std::find(loop.begin(), loop.end(), q) == loop.end()) loop.push_back(q);
     }
+    m.faces.push_back(loop);
   }
   const int nfp = tk.count("the number of faces from points");
   for (int k = 0; k < nfp; ++k) {
@@ -114,8 +125,12 @@ CaoModel parse_cao(const std::string& text, const std::string& name) {
     }
     std::vector<int> idx;
     for (int j = 0; j < c; ++j) idx.push_back(tk.index("a point index", np));
-    for (int j = 0; j + 1 < c; ++j) add_edge(idx[static_cast<std::size_t>(j)], idx[static_cast<std::size_t>(j + 1)]);
-    if (c > 2) add_edge(idx.back(), idx.front());
+    const int face = c > 2 ? static_cast<int>(m.faces.size()) : -1;
+    for (int j = 0; j + 1 < c; ++j) add_edge(idx[static_cast<std::size_t>(j)], idx[static_cast<std::size_t>(j + 1)], face);
+    if (c > 2) {
+      add_edge(idx.back(), idx.front(), face);
+      m.faces.push_back(idx);
+    }
   }
   if (!tk.done()) {
     const int ncyl = tk.count("the number of cylinders");
@@ -151,6 +166,31 @@ CaoModel parse_cao(const std::string& text, const std::string& name) {
   }
   if (m.edges.empty()) throw CaoError(name + ": the model has no edges to draw");
   return m;
+}
+
+cv::Vec3d face_normal(const CaoModel& m, int face) {
+  const auto& f = m.faces[static_cast<std::size_t>(face)];
+  // Newell's method: robust for any planar polygon.
+  cv::Vec3d n(0, 0, 0), c(0, 0, 0);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const cv::Point3d& a = m.points[static_cast<std::size_t>(f[i])];
+    const cv::Point3d& b = m.points[static_cast<std::size_t>(f[(i + 1) % f.size()])];
+    n += cv::Vec3d((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+    c += cv::Vec3d(a);
+  }
+  c /= static_cast<double>(f.size());
+  cv::Vec3d centroid(0, 0, 0);
+  for (int i = 0; i < m.declared_points; ++i) centroid += cv::Vec3d(m.points[static_cast<std::size_t>(i)]);
+  if (m.declared_points > 0) centroid /= static_cast<double>(m.declared_points);
+  if (n.dot(c - centroid) < 0) n = -n;
+  const double len = cv::norm(n);
+  return len > 0 ? n / len : n;
+}
+
+bool face_visible(const CaoModel& m, int face, const cv::Point3d& eye) {
+  const cv::Vec3d n = face_normal(m, face);
+  const cv::Point3d& p = m.points[static_cast<std::size_t>(m.faces[static_cast<std::size_t>(face)][0])];
+  return n.dot(cv::Vec3d(eye - p)) > 0;
 }
 
 CaoModel load_cao(const std::string& path) {

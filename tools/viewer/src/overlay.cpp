@@ -1,5 +1,6 @@
 #include "vsgrasp/viewer/overlay.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -34,8 +35,16 @@ bool draw_model(cv::Mat& bgr, const Projector& cam, const CaoModel& model, const
   std::vector<cv::Point3d> cP;
   cP.reserve(model.points.size());
   for (const auto& p : model.points) cP.push_back(transform(cMo, p));
+  // Hidden edges (every face they bound faces away from the camera) are not drawn.
+  const cv::Point3d eye = transform(cMo.inverse(), {0, 0, 0});
+  std::vector<char> visible(model.faces.size());
+  for (std::size_t i = 0; i < model.faces.size(); ++i) visible[i] = face_visible(model, static_cast<int>(i), eye);
   bool any = false;
-  for (const auto& [a, b] : model.edges) {
+  for (std::size_t e = 0; e < model.edges.size(); ++e) {
+    const auto& [a, b] = model.edges[e];
+    const auto& faces = model.edge_faces[e];
+    if (!faces.empty() && std::none_of(faces.begin(), faces.end(), [&](int f) { return visible[static_cast<std::size_t>(f)]; }))
+      continue;
     for (const auto& run : cam.project_segment(cP[static_cast<std::size_t>(a)], cP[static_cast<std::size_t>(b)])) {
       polyline(bgr, run, colour, thickness, false);
       any = true;

@@ -27,7 +27,7 @@ std::string tracker_text(const char* what, const std::optional<tracked_pose_t>& 
     return s;
   }
   if (object)
-    s += fmt(" err %.1f", p->reprojection_error) + " " + std::to_string(p->nfeatures_edge) + "e+" + std::to_string(p->nfeatures_klt) + "k";
+    s += fmt(" proj %.1f deg", p->reprojection_error) + " " + std::to_string(p->nfeatures_edge) + "e+" + std::to_string(p->nfeatures_klt) + "k";
   else
     s += fmt(" %.2f px", p->reprojection_error) + " " + std::to_string(p->nmarkers) + " markers";
   return s;

@@ -20,7 +20,16 @@ struct CaoModel {
   std::vector<std::pair<int, int>> edges;       // indices into points, each edge once
   // The corners of the model (its declared 3D points, before circle samples).
   int declared_points = 0;
+  // Faces (point loops) and, per edge, the faces it bounds (none for lines,
+  // cylinders and circles): an edge is hidden when all its faces face away.
+  std::vector<std::vector<int>> faces;
+  std::vector<std::vector<int>> edge_faces;
 };
+
+// The outward normal of a face (by the model's centroid: exact for convex models).
+cv::Vec3d face_normal(const CaoModel& m, int face);
+// True if the face can be seen from the point `eye` (object frame).
+bool face_visible(const CaoModel& m, int face, const cv::Point3d& eye);
 
 // Parses .cao text; `name` is used in error messages ("name:line: what").
 // '#' starts a comment; attributes such as name=... on a face line are ignored.
