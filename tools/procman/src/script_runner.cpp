@@ -61,8 +61,12 @@ ScriptRunner::State ScriptRunner::step(double now) {
         if (!ok) return state_;
       }
       if (waiting_for_ == WaitFor::Stopped) {
-        for (auto* c : cmds)
-          if (!c->stop_ordered && c->actual_runid > 0) finished_.push_back(FinishedCommand{c->id, c->deputy, c->exit_code});
+        for (auto* c : cmds) {
+          if (c->stop_ordered || c->actual_runid <= 0) continue;
+          bool known = false;  // one record per run
+          for (const auto& f : finished_) known = known || (f.id == c->id && f.deputy == c->deputy && f.runid == c->actual_runid);
+          if (!known) finished_.push_back(FinishedCommand{c->id, c->deputy, c->exit_code, c->actual_runid});
+        }
       }
       waiting_for_ = WaitFor::None;
       waiting_on_.clear();

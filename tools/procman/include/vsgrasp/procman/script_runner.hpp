@@ -21,6 +21,7 @@ struct FinishedCommand {
   std::string id;
   std::string deputy;
   int32_t exit_status = 0;  // raw wait status
+  int32_t runid = 0;
 };
 
 class ScriptRunner {
