@@ -1,0 +1,42 @@
+#pragma once
+// The taught grasp: oMh*, the desired hand pose in the object frame (stage 2),
+// and cMdBox, the desired object pose in the camera with the head angles it
+// was seen at (stage 1). Teach mode records both from the trackers with the
+// hand placed at the grasp pose and writes them to models/grasp_offset.yaml:
+//
+//   oMh:   {t: [x, y, z], thetau: [ux, uy, uz]}   # m, rad (ViSP's theta-u)
+//   cMdBox: {t: [...], thetau: [...]}
+//   head:  {HeadYaw: a, HeadPitch: b}
+//   symmetry_order: 4     # rotations of the object about its z axis that look and grasp alike
+//   taught: "free text: when and how"
+#include <string>
+#include <visp3/core/vpHomogeneousMatrix.h>
+
+namespace vsgrasp::servo {
+
+struct GraspOffset {
+  vpHomogeneousMatrix oMh_star;
+  vpHomogeneousMatrix cMdBox;
+  double head_yaw = 0, head_pitch = 0;
+  int symmetry_order = 1;  // 1: no symmetry
+  std::string taught;
+};
+
+// Throws vsgrasp::ConfigError naming the file, line and key.
+GraspOffset load_grasp_offset(const std::string& path);
+// Writes atomically (temporary file + rename); throws std::runtime_error.
+void save_grasp_offset(const GraspOffset& g, const std::string& path);
+
+// The pose's (t, theta u) as written in the file, and back.
+vpHomogeneousMatrix pose_from_t_thetau(const double t[3], const double tu[3]);
+
+// Of the symmetric versions oMh* Rz_o(k 2pi/n) (rotations of the object about
+// its z axis, k = 0..n-1), the one whose cMh* is closest in rotation to
+// cMh_reference (e.g. the hand's current pose).
+vpHomogeneousMatrix closest_symmetric_offset(const vpHomogeneousMatrix& oMh_star, int symmetry_order,
+                                            const vpHomogeneousMatrix& cMo, const vpHomogeneousMatrix& cMh_reference);
+// Of the symmetric versions of the object frame, the desired pose cMdBox Rz(k) closest to cMo's rotation.
+vpHomogeneousMatrix closest_symmetric_object_pose(const vpHomogeneousMatrix& desired, int symmetry_order,
+                                                 const vpHomogeneousMatrix& measured);
+
+}  // namespace vsgrasp::servo

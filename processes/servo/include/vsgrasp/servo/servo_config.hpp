@@ -1,0 +1,83 @@
+#pragma once
+// Every tunable of the servo, with the defaults of the paper's reference code
+// where it has one. A YAML file (processes/servo/servo.yaml is the shipped
+// one) overrides any subset; unknown keys and bad values are errors that name
+// the file, line and key.
+#include <string>
+
+#include "vsgrasp/servo/adaptive_gain.hpp"
+#include "vsgrasp/servo/joint_limit_avoidance.hpp"
+
+namespace vsgrasp::servo {
+
+struct ServoConfig {
+  // Inputs.
+  double stale_bound = 0.2;        // s: an input older than this is stale
+  double pair_bound = 0.1;         // s: hand and object poses further apart than this are not used together
+  double hold_timeout = 5.0;       // s in HOLD before giving up
+
+  // ACQUIRE.
+  int acquire_frames = 3;          // consecutive TRACKING object poses
+  double search_pitch = -0.05;     // rad
+  double search_yaw_min = -1.0, search_yaw_max = 0.6;  // rad
+  double search_head_speed = 0.3;  // rad/s
+  int search_sweeps_before_base = 2;
+  double search_base_wz = 0.3;     // rad/s
+  double acquire_timeout = 40;     // s
+
+  // Stage 1 (BASE_APPROACH).
+  AdaptiveGainParams base_gain{0.6, 0.07, 3.0};
+  bool base_single_dof = false;
+  double base_max_linear = 0.2;    // m/s (Pepper: 0.35 default, 0.55 max)
+  double base_max_angular = 0.4;   // rad/s
+  double base_tolerance_translation = 0.01;  // m
+  double base_tolerance_rotation = 0.035;    // rad (2 deg)
+  int base_converged_cycles = 3;
+  double head_track_gain = 1.5;    // 1/s, head pointing at the object
+  double head_max_speed = 0.5;     // rad/s
+  double base_timeout = 40;        // s
+
+  // ARM_PREPARE.
+  double approach_height = 0.06;   // m above the grasp pose, along h* z
+  double prepare_joint_gain = 1.5; // 1/s
+  double prepare_tolerance = 0.03; // rad
+  double head_tolerance = 0.02;    // rad
+  double prepare_timeout = 20;     // s
+
+  // Stage 2 (ARM_SERVO).
+  AdaptiveGainParams arm_gain{0.6, 0.1, 3.0};
+  bool control_rotation_z = false; // the 6th feature (rotation about the vertical)
+  bool joint_limit_avoidance = true;
+  JointLimitAvoidanceOptions avoidance;
+  double arm_max_speed = 0.4;      // rad/s per joint, direction kept
+  double approach_tolerance = 0.01;  // m: pre-grasp reached, descend
+  double arm_tolerance_translation = 0.001;  // m (reference code: 1 mm)
+  double arm_tolerance_rotation = 0.0175;    // rad (1 deg)
+  int arm_converged_cycles = 3;
+  double settle_time = 6.0;        // s in descent after which the looser bounds below are accepted
+  double settle_translation = 0.004;  // m
+  double settle_rotation = 0.07;      // rad (4 deg)
+  double joint_danger_margin = 0.005; // rad from a limit: safe stop
+  double arm_timeout = 60;          // s
+
+  // GRASP and LIFT.
+  double grasp_close_time = 1.5;   // s after the close order before checking
+  double hand_closed_empty = 0.08; // RHand below this after closing: nothing in the hand
+  double lift_height = 0.08;       // m
+  double lift_speed = 0.04;        // m/s
+  double lift_hold = 2.5;          // s held still at the top before DONE
+  double grasp_timeout = 5, lift_timeout = 12;
+
+  // Open-loop baseline.
+  int open_loop_object_frames = 5; // object poses averaged for the one look
+
+  std::string grasp_offset_file;   // models/grasp_offset.yaml
+  std::string mode = "pbvs";       // "pbvs" | "open-loop"
+
+  void validate() const;  // throws std::invalid_argument
+};
+
+// Defaults overridden by the file's keys; throws vsgrasp::ConfigError.
+ServoConfig load_servo_config(const std::string& path, ServoConfig defaults = {});
+
+}  // namespace vsgrasp::servo

@@ -1,0 +1,120 @@
+#include "vsgrasp/servo/grasp_offset.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+#include <visp3/core/vpThetaUVector.h>
+#include <visp3/core/vpTranslationVector.h>
+
+#include "vsgrasp/common/config.hpp"
+#include "vsgrasp/common/pose_convert.hpp"
+
+namespace vsgrasp::servo {
+
+vpHomogeneousMatrix pose_from_t_thetau(const double t[3], const double tu[3]) {
+  return vpHomogeneousMatrix(vpTranslationVector(t[0], t[1], t[2]), vpThetaUVector(tu[0], tu[1], tu[2]));
+}
+
+namespace {
+vpHomogeneousMatrix read_pose(const ConfigNode& n) {
+  if (!n.is_map()) n.fail("expected a map {t: [x, y, z], thetau: [ux, uy, uz]}");
+  const auto t = n.get_doubles("t", 3);
+  const auto tu = n.get_doubles("thetau", 3);
+  for (double v : t)
+    if (!std::isfinite(v) || std::abs(v) > 10) n.child("t").fail("translation must be finite and within 10 m");
+  for (double v : tu)
+    if (!std::isfinite(v)) n.child("thetau").fail("theta-u must be finite");
+  if (std::sqrt(tu[0] * tu[0] + tu[1] * tu[1] + tu[2] * tu[2]) > M_PI + 1e-6)
+    n.child("thetau").fail("theta-u angle must be at most pi");
+  return pose_from_t_thetau(t.data(), tu.data());
+}
+
+void write_pose(std::ostream& os, const char* key, const vpHomogeneousMatrix& M, const char* comment) {
+  const vpTranslationVector t = M.getTranslationVector();
+  const vpThetaUVector tu(M.getRotationMatrix());
+  os << key << ": {t: [" << t[0] << ", " << t[1] << ", " << t[2] << "], thetau: [" << tu[0] << ", " << tu[1] << ", "
+     << tu[2] << "]}  # " << comment << "\n";
+}
+
+vpHomogeneousMatrix rz(double a) {
+  return vpHomogeneousMatrix(vpTranslationVector(0, 0, 0), vpThetaUVector(0, 0, a));
+}
+}  // namespace
+
+GraspOffset load_grasp_offset(const std::string& path) {
+  const auto root = load_config(path);
+  if (!root->is_map()) root->fail("expected a map with oMh, cMdBox and head");
+  for (const auto& k : root->keys())
+    if (k != "oMh" && k != "cMdBox" && k != "head" && k != "symmetry_order" && k != "taught")
+      root->child(k).fail("unknown key (expected oMh, cMdBox, head, symmetry_order, taught)");
+  GraspOffset g;
+  g.oMh_star = read_pose(root->child("oMh"));
+  g.cMdBox = read_pose(root->child("cMdBox"));
+  const ConfigNode& head = root->child("head");
+  g.head_yaw = head.get_double("HeadYaw");
+  g.head_pitch = head.get_double("HeadPitch");
+  if (!std::isfinite(g.head_yaw) || !std::isfinite(g.head_pitch) || std::abs(g.head_yaw) > 2.1 ||
+      std::abs(g.head_pitch) > 0.8)
+    head.fail("head angles must be finite and within the head's limits");
+  g.symmetry_order = root->get_int("symmetry_order", 1);
+  if (g.symmetry_order < 1 || g.symmetry_order > 8) root->child("symmetry_order").fail("must be 1..8");
+  g.taught = root->get_string("taught", "");
+  return g;
+}
+
+void save_grasp_offset(const GraspOffset& g, const std::string& path) {
+  std::ostringstream os;
+  os << std::setprecision(10);
+  os << "# vsgrasp taught grasp (written by vsgrasp-servo's teach mode; see processes/README.md)\n";
+  write_pose(os, "oMh", g.oMh_star, "desired hand pose in the object frame (m, rad)");
+  write_pose(os, "cMdBox", g.cMdBox, "desired object pose in the camera at the head angles below");
+  os << "head: {HeadYaw: " << g.head_yaw << ", HeadPitch: " << g.head_pitch << "}\n";
+  os << "symmetry_order: " << g.symmetry_order << "\n";
+  std::string taught = g.taught;
+  for (char& c : taught)
+    if (c == '"' || c == '\n') c = ' ';
+  os << "taught: \"" << taught << "\"\n";
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw std::runtime_error("cannot write " + tmp);
+    f << os.str();
+    if (!f.good()) throw std::runtime_error("cannot write " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
+}
+
+vpHomogeneousMatrix closest_symmetric_offset(const vpHomogeneousMatrix& oMh_star, int n, const vpHomogeneousMatrix& cMo,
+                                            const vpHomogeneousMatrix& cMh_reference) {
+  vpHomogeneousMatrix best = oMh_star;
+  double best_d = INFINITY;
+  for (int k = 0; k < std::max(1, n); ++k) {
+    const vpHomogeneousMatrix cand = rz(2 * M_PI * k / std::max(1, n)) * oMh_star;
+    const double d = rotation_distance(cMo * cand, cMh_reference);
+    if (d < best_d) {
+      best_d = d;
+      best = cand;
+    }
+  }
+  return best;
+}
+
+vpHomogeneousMatrix closest_symmetric_object_pose(const vpHomogeneousMatrix& desired, int n,
+                                                 const vpHomogeneousMatrix& measured) {
+  vpHomogeneousMatrix best = desired;
+  double best_d = INFINITY;
+  for (int k = 0; k < std::max(1, n); ++k) {
+    const vpHomogeneousMatrix cand = desired * rz(2 * M_PI * k / std::max(1, n));
+    const double d = rotation_distance(cand, measured);
+    if (d < best_d) {
+      best_d = d;
+      best = cand;
+    }
+  }
+  return best;
+}
+
+}  // namespace vsgrasp::servo

@@ -1,0 +1,200 @@
+// vsgrasp-servo: the two-stage PBVS state machine as a process.
+// In: OBJECT_POSE, HAND_POSE (tracked_pose_t), ROBOT_STATE (joint_state_t),
+// SERVO_CONTROL. Out, once per camera image: ARM_COMMAND, HEAD_COMMAND
+// (joint_command_t), BASE_COMMAND, HAND_COMMAND, SERVO_STATUS, every command
+// stamped with the utime of the image its inputs came from.
+//
+// A cycle runs when the hand and the object pose of the same image are both
+// in, or --pair-wait wall seconds after the first of them (the other is then
+// missing or older, and the state machine decides whether it may go on).
+// Without any pose, a cycle still runs every 0.2 s of wall time so that stale
+// inputs stop the robot.
+#include <chrono>
+#include <optional>
+
+#include "vsgrasp/base_command_t.hpp"
+#include "vsgrasp/common/cli.hpp"
+#include "vsgrasp/common/config.hpp"
+#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/common/log.hpp"
+#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/hand_command_t.hpp"
+#include "vsgrasp/joint_command_t.hpp"
+#include "vsgrasp/servo/servo_state_machine.hpp"
+
+using namespace vsgrasp;
+using namespace vsgrasp::servo;
+
+namespace {
+
+joint_command_t joint_command(int64_t now, int64_t source, const char* const* names, std::size_t n,
+                              const Eigen::VectorXd& v) {
+  joint_command_t m;
+  m.utime = now;
+  m.source_utime = source;
+  m.num_joints = static_cast<int32_t>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    m.name.push_back(names[i]);
+    m.velocity.push_back(v[static_cast<Eigen::Index>(i)]);
+  }
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vsgrasp-servo: two-stage PBVS (base, then arm) with the open-loop baseline"};
+  CommonOptions common;
+  add_common_options(app, common);
+  std::string config_path = VSGRASP_SERVO_CONFIG;
+  std::string model_path = std::string(VSGRASP_MODELS_DIR) + "/pepper.urdf";
+  std::string offset_path = std::string(VSGRASP_MODELS_DIR) + "/grasp_offset.yaml";
+  std::string mode;
+  bool start = false;
+  double pair_wait = 0.15;
+  app.add_option("--config", config_path, "servo settings (YAML)")->capture_default_str();
+  app.add_option("--model", model_path, "nominal robot model (URDF)")->capture_default_str();
+  app.add_option("--grasp-offset", offset_path, "taught grasp oMh* and cMdBox (YAML); teach mode writes it")
+      ->capture_default_str();
+  app.add_option("--mode", mode, "pbvs | open-loop (default: the config's)")->check(CLI::IsMember({"pbvs", "open-loop"}));
+  app.add_flag("--start", start, "start a grasp as soon as the inputs are there");
+  app.add_option("--pair-wait", pair_wait, "wall seconds to wait for the other tracker's pose of an image")
+      ->capture_default_str();
+  if (int rc = parse_command_line(app, argc, argv, common, "vsgrasp-servo"); rc >= 0) return rc;
+
+  std::shared_ptr<const RobotModel> model;
+  ServoConfig config;
+  std::optional<GraspOffset> offset;
+  try {
+    model = RobotModel::load(model_path);
+    config = load_servo_config(config_path);
+    if (!mode.empty()) config.mode = mode;
+    config.grasp_offset_file = offset_path;
+  } catch (const std::exception& e) {
+    log_error(e.what());
+    return 2;
+  }
+  try {
+    offset = load_grasp_offset(offset_path);
+  } catch (const ConfigError& e) {
+    // A missing file is allowed (teach mode makes it); a broken one is not.
+    if (std::ifstream(offset_path).good()) {
+      log_error(e.what());
+      return 2;
+    }
+    log_warn("no taught grasp yet (", offset_path, " missing): only TEACH will work");
+  }
+  std::unique_ptr<ServoStateMachine> sm;
+  try {
+    sm = std::make_unique<ServoStateMachine>(model, config, offset);
+  } catch (const std::exception& e) {
+    log_error(e.what());
+    return 2;
+  }
+
+  auto node = open_lcm_node(common.lcm_url);
+  if (!node) return 2;
+  Clock clock = make_clock(common);
+  using wall = std::chrono::steady_clock;
+  int64_t last_cycle_source = 0, latest_source = 0, pending_source = 0;
+  wall::time_point pending_deadline{}, last_cycle_wall = wall::now();
+  int64_t cycles = 0;
+  State last_state = sm->state();
+
+  auto run_cycle = [&](int64_t source) {
+    const int64_t now = clock.now();
+    const ServoCycle cy = sm->step(now, source);
+    const ServoCommands& c = cy.commands;
+    const int64_t t = clock.is_sim() ? now : wall_utime();
+    node->publish("ARM_COMMAND", joint_command(t, c.source_utime, kArmJoints.data(), kArmJoints.size(), c.arm));
+    node->publish("HEAD_COMMAND", joint_command(t, c.source_utime, kHeadJoints.data(), kHeadJoints.size(), c.head));
+    base_command_t b;
+    b.utime = t;
+    b.source_utime = c.source_utime;
+    b.vx = c.base[0];
+    b.vy = c.base[1];
+    b.wz = c.base[2];
+    node->publish("BASE_COMMAND", b);
+    if (c.send_hand) {
+      hand_command_t h;
+      h.utime = t;
+      h.source_utime = c.source_utime;
+      h.mode = c.hand_mode;
+      h.position = c.hand_mode == hand_command_t::MODE_CLOSE ? 0.0 : 1.0;
+      h.max_effort = 1.0;
+      node->publish("HAND_COMMAND", h);
+    }
+    node->publish("SERVO_STATUS", cy.status);
+    if (cy.status.state != last_state || cy.transitioned)
+      log_info(state_name(last_state), " -> ", cy.status.state_name, ": ", cy.status.transition_reason);
+    last_state = cy.status.state;
+    last_cycle_source = source;
+    last_cycle_wall = wall::now();
+    pending_source = 0;
+    ++cycles;
+  };
+  auto on_pose = [&](int64_t source) {
+    latest_source = std::max(latest_source, source);
+    if (source <= last_cycle_source) return;
+    if (sm->object().source_utime == source && sm->hand().source_utime == source) {
+      run_cycle(source);
+      return;
+    }
+    if (pending_source == 0) pending_deadline = wall::now() + std::chrono::duration_cast<wall::duration>(std::chrono::duration<double>(pair_wait));
+    pending_source = std::max(pending_source, source);
+  };
+
+  node->subscribe<tracked_pose_t>("OBJECT_POSE", [&](const tracked_pose_t& m, const MessageInfo&) {
+    if (clock.is_sim()) clock.observe(m.source_utime);
+    const std::string why = sm->on_object_pose(m, clock.now());
+    if (!why.empty()) log_warn("OBJECT_POSE refused: ", why);
+    else on_pose(m.source_utime);
+  });
+  node->subscribe<tracked_pose_t>("HAND_POSE", [&](const tracked_pose_t& m, const MessageInfo&) {
+    if (clock.is_sim()) clock.observe(m.source_utime);
+    const std::string why = sm->on_hand_pose(m, clock.now());
+    if (!why.empty()) log_warn("HAND_POSE refused: ", why);
+    else on_pose(m.source_utime);
+  });
+  node->subscribe<joint_state_t>("ROBOT_STATE", [&](const joint_state_t& m, const MessageInfo&) {
+    const std::string why = sm->on_robot_state(m);
+    if (!why.empty()) {
+      log_warn("ROBOT_STATE refused: ", why);
+      return;
+    }
+    if (clock.is_sim()) clock.observe(m.utime);
+    if (start && sm->state() == servo_status_t::STATE_IDLE) {
+      servo_control_t go{};
+      go.command = servo_control_t::COMMAND_START;
+      sm->on_control(go, clock.now());
+      start = false;
+    }
+  });
+  node->subscribe<servo_control_t>("SERVO_CONTROL", [&](const servo_control_t& m, const MessageInfo&) {
+    const std::string why = sm->on_control(m, clock.now());
+    if (!why.empty()) log_warn("SERVO_CONTROL refused: ", why);
+    run_cycle(last_cycle_source);  // a stop takes effect now, not at the next image
+  });
+
+  log_info("mode ", sm->mode(), ", LCM ", node->url(), offset ? ", grasp taught" : ", no grasp taught");
+  while (!shutdown_requested()) {
+    if (node->handle(0.005) < 0 && shutdown_requested()) break;
+    const auto t = wall::now();
+    if (pending_source != 0 && t >= pending_deadline) run_cycle(pending_source);
+    else if (t - last_cycle_wall > std::chrono::milliseconds(200) && sm->robot().received) run_cycle(latest_source);
+  }
+  // Leave the robot still.
+  const ServoCycle cy = sm->step(clock.now(), last_cycle_source);
+  const int64_t t = clock.is_sim() ? clock.now() : wall_utime();
+  node->publish("ARM_COMMAND", joint_command(t, cy.commands.source_utime, kArmJoints.data(), kArmJoints.size(),
+                                             Eigen::VectorXd::Zero(5)));
+  node->publish("HEAD_COMMAND", joint_command(t, cy.commands.source_utime, kHeadJoints.data(), kHeadJoints.size(),
+                                              Eigen::VectorXd::Zero(2)));
+  base_command_t b{};
+  b.utime = t;
+  node->publish("BASE_COMMAND", b);
+  const auto& r = sm->refusals();
+  log_info(cycles, " cycles; refused: ", r.object, " object, ", r.hand, " hand, ", r.robot, " robot state, ", r.control,
+           " control messages");
+  return 0;
+}
