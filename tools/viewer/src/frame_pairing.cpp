@@ -23,7 +23,8 @@ const char* source_name(Source s) {
 
 bool FramePairing::source_active(Source s, int64_t now_us) const {
   const int i = static_cast<int>(s);
-  return seen_[i] && static_cast<double>(now_us - last_seen_[i]) * 1e-6 < opt_.active_s;
+  if (!seen_[i]) return started_ && static_cast<double>(now_us - start_us_) * 1e-6 < opt_.startup_s;
+  return static_cast<double>(now_us - last_seen_[i]) * 1e-6 < opt_.active_s;
 }
 
 bool FramePairing::complete(const Entry& e, int64_t now_us) const {
@@ -48,6 +49,7 @@ void FramePairing::attach(Entry& e, Source s, const tracked_pose_t* pose, const 
 
 void FramePairing::add_image(int64_t utime, cv::Mat image, int64_t now_us) {
   ++stats_.images;
+  note_start(now_us);
   if (images_.count(utime)) {
     ++stats_.duplicates;
     return;
@@ -76,6 +78,7 @@ void FramePairing::add_image(int64_t utime, cv::Mat image, int64_t now_us) {
 
 void FramePairing::add_camera_info(const camera_info_t& info, int64_t now_us) {
   const int i = static_cast<int>(Source::CameraInfo);
+  note_start(now_us);
   seen_[i] = true;
   last_seen_[i] = now_us;
   infos_[info.utime] = info;
@@ -91,6 +94,7 @@ void FramePairing::add_camera_info(const camera_info_t& info, int64_t now_us) {
 
 bool FramePairing::add_pose(Source source, const tracked_pose_t& pose, int64_t now_us) {
   const int i = static_cast<int>(source);
+  note_start(now_us);
   seen_[i] = true;
   last_seen_[i] = now_us;
   const int64_t u = pose.source_utime;

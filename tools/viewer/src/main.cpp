@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
   app.add_option("--model", model, "object CAD model (.cao)")->capture_default_str();
   app.add_option("--grasp-offset", grasp_offset, "oMh* for the desired hand frame (used if the file exists)")->capture_default_str();
   app.add_option("--wait", pairing_options.wait_s, "seconds an image waits for its poses")->capture_default_str();
+  app.add_option("--startup-wait", pairing_options.startup_s, "seconds after the first message during which sources not seen yet are waited for")
+      ->capture_default_str();
   app.add_option("--history", pairing_options.history, "images kept for pairing")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--axis-length", overlay.axis_length, "length of the drawn frame axes (m)")->capture_default_str();
   app.add_option("--image-channel", channels.image)->capture_default_str();

@@ -4,7 +4,8 @@
 // Images are kept in a short history keyed by utime. A pose (or a
 // calibration) is attached to the image whose utime equals its source_utime
 // (the calibration's utime). An image is complete when every source that is
-// active (delivered within `active_s`) has delivered for it. next() hands out
+// active (delivered within `active_s`, or not seen yet during the first
+// `startup_s`) has delivered for it. next() hands out
 // the newest image that is complete, or, failing that, the newest one that
 // has waited `wait_s` (with whatever it has); older images not handed out
 // are superseded and never drawn. Poses that cannot be paired are dropped and
@@ -34,6 +35,9 @@ struct PairingOptions {
   std::size_t history = 30;  // images kept (2 s at 15 fps)
   double wait_s = 0.5;       // how long an image waits for its poses (wall time)
   double active_s = 2.0;     // a source silent this long is not waited for
+  // At start-up nothing says which sources exist: for this long after the
+  // first message, a source not seen yet is waited for as if active.
+  double startup_s = 1.0;
 };
 
 struct PairedFrame {
@@ -101,6 +105,12 @@ class FramePairing {
   std::map<int64_t, camera_info_t> infos_;   // recent calibrations by utime
   std::map<int64_t, servo_status_t> servo_;  // recent servo status by source_utime
   int64_t last_seen_[kSources] = {0, 0, 0};
+  int64_t start_us_ = 0;
+  bool started_ = false;
+  void note_start(int64_t now_us) {
+    if (!started_) start_us_ = now_us;
+    started_ = true;
+  }
   bool seen_[kSources] = {false, false, false};
   PairingStats stats_;
 };
