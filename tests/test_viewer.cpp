@@ -728,4 +728,5 @@ TEST(ViewerProcess, OverlaysOnALogRecordedFromTheSimulatorAndTrackers) {
   cv::Mat m;
   while (cap.read(m)) ++frames;
   EXPECT_EQ(frames, pngs);
+  if (!::testing::Test::HasFailure()) std::filesystem::remove(log);  // 20 MB; the PNGs stay for a look
 }
