@@ -136,12 +136,14 @@ struct ServoWorld {
 };
 
 // The taught grasp of the kinematic world: the robot at the origin, the box
-// 0.28 m ahead and 0.22 m right of the torso on a 0.70 m table, the hand at
+// 0.26 m ahead and 0.20 m right of the torso on a 0.70 m table (where the
+// grasp posture keeps 0.2 rad from every limit for +-3 cm of misplacement and
+// 6 cm of approach height, and the head sees hand and box), the hand at
 // the top grasp (the simulator tests' IK fixture), the head where it sees both.
 inline servo::GraspOffset taught_offset_in(ServoWorld& w) {
   sim::Scenario s;
-  s.box_x = 0.28;
-  s.box_y = -0.22;
+  s.box_x = 0.26;
+  s.box_y = -0.20;
   double yaw = 0;
   const auto q = grasp_pose_over_box(s, s.box_x, s.box_y, &yaw);
   for (std::size_t i = 0; i < 5; ++i) w.arm[static_cast<Eigen::Index>(i)] = q.at(servo::kArmJoints[i]);
@@ -155,6 +157,7 @@ inline servo::GraspOffset taught_offset_in(ServoWorld& w) {
   g.head_pitch = w.head[1];
   g.symmetry_order = 4;
   g.taught = "kinematic test world";
+  g.arm_taught.assign(w.arm.data(), w.arm.data() + 5);
   return g;
 }
 

@@ -48,8 +48,8 @@ GraspOffset load_grasp_offset(const std::string& path) {
   const auto root = load_config(path);
   if (!root->is_map()) root->fail("expected a map with oMh, cMdBox and head");
   for (const auto& k : root->keys())
-    if (k != "oMh" && k != "cMdBox" && k != "head" && k != "symmetry_order" && k != "taught")
-      root->child(k).fail("unknown key (expected oMh, cMdBox, head, symmetry_order, taught)");
+    if (k != "oMh" && k != "cMdBox" && k != "head" && k != "arm" && k != "symmetry_order" && k != "taught")
+      root->child(k).fail("unknown key (expected oMh, cMdBox, head, arm, symmetry_order, taught)");
   GraspOffset g;
   g.oMh_star = read_pose(root->child("oMh"));
   g.cMdBox = read_pose(root->child("cMdBox"));
@@ -62,6 +62,11 @@ GraspOffset load_grasp_offset(const std::string& path) {
   g.symmetry_order = root->get_int("symmetry_order", 1);
   if (g.symmetry_order < 1 || g.symmetry_order > 8) root->child("symmetry_order").fail("must be 1..8");
   g.taught = root->get_string("taught", "");
+  if (root->has("arm")) {
+    g.arm_taught = root->get_doubles("arm", 5);
+    for (double v : g.arm_taught)
+      if (!std::isfinite(v) || std::abs(v) > 2.1) root->child("arm").fail("arm joints must be finite, within +-2.1 rad");
+  }
   return g;
 }
 
@@ -72,6 +77,9 @@ void save_grasp_offset(const GraspOffset& g, const std::string& path) {
   write_pose(os, "oMh", g.oMh_star, "desired hand pose in the object frame (m, rad)");
   write_pose(os, "cMdBox", g.cMdBox, "desired object pose in the camera at the head angles below");
   os << "head: {HeadYaw: " << g.head_yaw << ", HeadPitch: " << g.head_pitch << "}\n";
+  if (g.arm_taught.size() == 5)
+    os << "arm: [" << g.arm_taught[0] << ", " << g.arm_taught[1] << ", " << g.arm_taught[2] << ", " << g.arm_taught[3]
+       << ", " << g.arm_taught[4] << "]  # arm joints at the teach (reported)\n";
   os << "symmetry_order: " << g.symmetry_order << "\n";
   std::string taught = g.taught;
   for (char& c : taught)

@@ -95,7 +95,7 @@ bool ServoStateMachine::running() const {
 
 std::string ServoStateMachine::on_object_pose(const tracked_pose_t& m, int64_t now) {
   std::string why = check_tracked_pose(m, "o");
-  if (why.empty() && object_.received && m.source_utime < object_.source_utime) why = "older than the last object pose";
+  if (why.empty() && object_.received && m.source_utime <= object_.source_utime) why = "not newer than the last object pose";
   if (why.empty() && now > 0 && m.source_utime > now + 1000000) why = "from the future";
   if (!why.empty()) {
     ++refusals_.object;
@@ -112,7 +112,7 @@ std::string ServoStateMachine::on_object_pose(const tracked_pose_t& m, int64_t n
 
 std::string ServoStateMachine::on_hand_pose(const tracked_pose_t& m, int64_t now) {
   std::string why = check_tracked_pose(m, "h");
-  if (why.empty() && hand_.received && m.source_utime < hand_.source_utime) why = "older than the last hand pose";
+  if (why.empty() && hand_.received && m.source_utime <= hand_.source_utime) why = "not newer than the last hand pose";
   if (why.empty() && now > 0 && m.source_utime > now + 1000000) why = "from the future";
   if (!why.empty()) {
     ++refusals_.hand;
@@ -291,7 +291,19 @@ Eigen::Vector2d ServoStateMachine::head_to(const Eigen::Vector2d& target) const 
 
 Eigen::Vector2d ServoStateMachine::head_look_at_object() const {
   const vpHomogeneousMatrix tMo = kin_.tMc(robot_.head) * object_.M;
-  const Eigen::Vector3d p(tMo[0][3], tMo[1][3], tMo[2][3]);
+  return head_look_at(Eigen::Vector3d(tMo[0][3], tMo[1][3], tMo[2][3]));
+}
+
+Eigen::Vector2d ServoStateMachine::head_look_at_hand_and_object() const {
+  const vpHomogeneousMatrix tMc = kin_.tMc(robot_.head);
+  const vpHomogeneousMatrix tMo = tMc * object_.M;
+  // The hand as tracked, else where the nominal model puts it.
+  const vpHomogeneousMatrix tMh = hand_.tracking() ? tMc * hand_.M : kin_.tMh(robot_.arm);
+  return head_look_at(Eigen::Vector3d(0.5 * (tMo[0][3] + tMh[0][3]), 0.5 * (tMo[1][3] + tMh[1][3]),
+                                      0.5 * (tMo[2][3] + tMh[2][3])));
+}
+
+Eigen::Vector2d ServoStateMachine::head_look_at(const Eigen::Vector3d& p) const {
   double err = 0;
   Eigen::Vector2d v = kin_.head_pointing_velocity(robot_.head, p, config_.head_track_gain, &err);
   if (err < 0.05) v.setZero();  // dead band: the head stays still while the object is near the centre
@@ -321,6 +333,7 @@ void ServoStateMachine::do_teach(int64_t now) {
   g.head_yaw = robot_.head[0];
   g.head_pitch = robot_.head[1];
   g.symmetry_order = offset_ ? offset_->symmetry_order : 4;
+  g.arm_taught.assign(robot_.arm.data(), robot_.arm.data() + 5);
   g.taught = "teach mode, image utime " + std::to_string(object_.source_utime);
   teach_pending_ = false;
   try {
@@ -406,15 +419,22 @@ void ServoStateMachine::run_prepare(int64_t now, ServoCommands& c) {
     const vpHomogeneousMatrix tMh_taught = kin_.tMc(head_taught) * offset_->cMdBox * offset_->oMh_star;
     oMh_sel_ = closest_symmetric_offset(offset_->oMh_star, offset_->symmetry_order, tMo, tMh_taught);
     const KinematicChain& grip = kin_.gripper();
-    IkOptions o;
-    o.weights << 1, 1, 1, 0.5, 0.5, config_.control_rotation_z ? 0.5 : 0.02;
-    // Seed from the taught configuration's neighbourhood: a comfortable top-grasp posture.
+    // The hand's yaw about the vertical is not servoed (5 DOF). Two passes:
+    // first holding the taught yaw too, from the taught arm posture when the
+    // file has it, then with the yaw nearly free from there, so that stage 2
+    // starts on the taught branch, away from the joint limits.
     Eigen::VectorXd seed(5);
     seed << 0.3, -0.3, 0.0, 0.5, 0.0;
+    if (offset_->arm_taught.size() == 5)
+      for (Eigen::Index i = 0; i < 5; ++i) seed[i] = offset_->arm_taught[static_cast<std::size_t>(i)];
     auto solve = [&](const vpHomogeneousMatrix& target, Eigen::VectorXd* q) {
-      const IkResult r = solve_ik(grip, to_eigen(target), seed, o);
-      *q = r.q;
-      return r.position_error;
+      IkOptions o;
+      o.weights << 1, 1, 1, 0.5, 0.5, 0.3;
+      const IkResult r1 = solve_ik(grip, to_eigen(target), seed, o);
+      o.weights[5] = config_.control_rotation_z ? 0.5 : 0.01;
+      const IkResult r2 = solve_ik(grip, to_eigen(target), r1.q, o);
+      *q = r2.q;
+      return r2.position_error;
     };
     const double e_pre = solve(tMo * oMh_sel_ * tz(config_.approach_height), &q_pre_);
     const double e_grasp = solve(tMo * oMh_sel_, &q_grasp_);
@@ -423,11 +443,14 @@ void ServoStateMachine::run_prepare(int64_t now, ServoCommands& c) {
            S::STATE_FAILED);
       return;
     }
+    if (getenv("VSGRASP_SERVO_DEBUG")) { const vpHomogeneousMatrix d = oMh_sel_ * offset_->oMh_star.inverse(); fprintf(stderr, "prepare: sym rot %.3f seed %zu q_pre %.3f %.3f %.3f %.3f %.3f (e %.4f) tMo %.3f %.3f %.3f vs taught %.3f %.3f %.3f\n", vpThetaUVector(d.getRotationMatrix()).getTheta(), offset_->arm_taught.size(), q_pre_[0], q_pre_[1], q_pre_[2], q_pre_[3], q_pre_[4], e_pre, tMo[0][3], tMo[1][3], tMo[2][3], (kin_.tMc(head_taught) * offset_->cMdBox)[0][3], (kin_.tMc(head_taught) * offset_->cMdBox)[1][3], (kin_.tMc(head_taught) * offset_->cMdBox)[2][3]); }
     prepare_phase_ = 2;
     return;
   }
-  // Phase 2: joint motion to the pre-grasp posture, hand open.
+  // Phase 2: joint motion to the pre-grasp posture, hand open; the head keeps
+  // hand and object in view.
   c.arm = joint_move(q_pre_);
+  if (object_.tracking()) c.head = head_look_at_hand_and_object();
   if ((q_pre_ - robot_.arm).cwiseAbs().maxCoeff() < config_.prepare_tolerance) {
     c.arm.setZero();
     if (open_loop) {
@@ -446,8 +469,8 @@ void ServoStateMachine::run_prepare(int64_t now, ServoCommands& c) {
 }
 
 void ServoStateMachine::run_arm(int64_t now, ServoCommands& c) {
-  c.head = head_to(Eigen::Vector2d(offset_->head_yaw, offset_->head_pitch));
   if (config_.mode == "open-loop") {
+    c.head = head_to(Eigen::Vector2d(offset_->head_yaw, offset_->head_pitch));
     c.arm = joint_move(q_grasp_);
     const double d = (q_grasp_ - robot_.arm).cwiseAbs().maxCoeff();
     error_t_ = (kin_.tMh(q_grasp_).getTranslationVector() - kin_.tMh(robot_.arm).getTranslationVector()).frobeniusNorm();
@@ -458,6 +481,9 @@ void ServoStateMachine::run_arm(int64_t now, ServoCommands& c) {
     }
     return;
   }
+  // Eye-to-hand: the error does not depend on the camera's pose, so the head
+  // may follow hand and object.
+  c.head = head_look_at_hand_and_object();
   const double height = arm_phase_ == 0 ? config_.approach_height : 0.0;
   const vpHomogeneousMatrix hsMh = ArmPbvs::hand_error(object_.M, oMh_sel_ * tz(height), hand_.M);
   const ArmPbvsOutput out = arm_pbvs_.compute(hsMh, robot_.arm);
@@ -473,6 +499,7 @@ void ServoStateMachine::run_arm(int64_t now, ServoCommands& c) {
          S::STATE_FAILED);
     return;
   }
+  if (getenv("VSGRASP_SERVO_DEBUG")) fprintf(stderr, "arm phase %d t %.4f r %.4f q [%.3f %.3f %.3f %.3f %.3f] qdot [%.3f %.3f %.3f %.3f %.3f] gain %.2f margin %.3f\n", arm_phase_, error_t_, error_r_, robot_.arm[0], robot_.arm[1], robot_.arm[2], robot_.arm[3], robot_.arm[4], c.arm[0], c.arm[1], c.arm[2], c.arm[3], c.arm[4], gain_, margin);
   if (arm_phase_ == 0) {
     if (error_t_ < config_.approach_tolerance) {
       arm_phase_ = 1;
@@ -528,7 +555,6 @@ void ServoStateMachine::run_lift(int64_t now, ServoCommands& c) {
 }
 
 ServoCycle ServoStateMachine::step(int64_t now, int64_t source_utime) {
-  transitioned_ = false;
   last_now_ = now;
   ServoCommands c;
   c.source_utime = source_utime;
@@ -591,7 +617,8 @@ ServoCycle ServoStateMachine::step(int64_t now, int64_t source_utime) {
 
   ServoCycle out;
   out.commands = c;
-  out.transitioned = transitioned_;
+  out.transitioned = transitioned_;  // also a transition made by a control message since the last cycle
+  transitioned_ = false;
   servo_status_t& s = out.status;
   s.utime = now;
   s.source_utime = source_utime;

@@ -7,9 +7,12 @@
 //   oMh:   {t: [x, y, z], thetau: [ux, uy, uz]}   # m, rad (ViSP's theta-u)
 //   cMdBox: {t: [...], thetau: [...]}
 //   head:  {HeadYaw: a, HeadPitch: b}
+//   arm:   [q1, q2, q3, q4, q5]   # optional: the arm joints at the teach (RShoulderPitch .. RWristYaw),
+//                                 # the seed of the pre-grasp IK so that it stays on the taught branch
 //   symmetry_order: 4     # rotations of the object about its z axis that look and grasp alike
 //   taught: "free text: when and how"
 #include <string>
+#include <vector>
 #include <visp3/core/vpHomogeneousMatrix.h>
 
 namespace vsgrasp::servo {
@@ -19,6 +22,7 @@ struct GraspOffset {
   vpHomogeneousMatrix cMdBox;
   double head_yaw = 0, head_pitch = 0;
   int symmetry_order = 1;  // 1: no symmetry
+  std::vector<double> arm_taught;  // empty, or the 5 arm joints at the teach
   std::string taught;
 };
 

@@ -98,6 +98,8 @@ class ServoStateMachine {
   void run_lift(int64_t now, ServoCommands& c);
   Eigen::Vector2d head_to(const Eigen::Vector2d& target) const;
   Eigen::Vector2d head_look_at_object() const;
+  Eigen::Vector2d head_look_at_hand_and_object() const;
+  Eigen::Vector2d head_look_at(const Eigen::Vector3d& torso_point) const;
   Eigen::VectorXd joint_move(const Eigen::VectorXd& target) const;
   double state_time(int64_t now) const;
   double state_timeout(State s) const;
