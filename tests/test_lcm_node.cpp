@@ -122,3 +122,22 @@ TEST(Clock, SimClockFollowsObservedTimeMonotonically) {
   Clock w;
   EXPECT_NEAR(static_cast<double>(w.now()), static_cast<double>(wall_utime()), 1e5);
 }
+
+// lcm-gen's decode leaves a variable array alone when its count is 0; the node
+// must not hand the previous message's elements to the handler.
+TEST(LcmNode, AnEmptyArrayAfterAFullOneIsEmpty) {
+  LcmNode node(test::private_lcm_url());
+  std::vector<tracked_pose_t> got;
+  node.subscribe<tracked_pose_t>("HAND_POSE", [&](const tracked_pose_t& m, const MessageInfo&) { got.push_back(m); });
+  tracked_pose_t full = fill::tracked_pose();
+  ASSERT_EQ(full.nmarkers, 4);
+  tracked_pose_t empty = full;
+  empty.nmarkers = 0;
+  empty.markers.clear();
+  ASSERT_TRUE(node.publish("HAND_POSE", full));
+  ASSERT_TRUE(pump(node, [&] { return got.size() == 1; }));
+  ASSERT_TRUE(node.publish("HAND_POSE", empty));
+  ASSERT_TRUE(pump(node, [&] { return got.size() == 2; }));
+  EXPECT_EQ(got[1].nmarkers, 0);
+  EXPECT_TRUE(got[1].markers.empty());
+}

@@ -112,6 +112,9 @@ class LcmNode {
     TypedSubscription(LcmNode* n, std::string ch, Handler<Msg> h)
         : SubscriptionBase(n, std::move(ch)), handler(std::move(h)) {}
     int decode(const void* data, uint32_t size) override {
+      // lcm-gen's decode does not shrink a variable array to a count of 0, so a
+      // reused message would keep the previous message's elements: start clean.
+      msg = Msg();
       return msg.decode(data, 0, static_cast<int>(size));
     }
     void deliver(const MessageInfo& info) override { handler(msg, info); }
