@@ -68,3 +68,5 @@ vsgrasp_add_test(test_procman_protocol SOURCES test_procman_protocol.cpp LIBS vs
 add_dependencies(test_procman_protocol vsgrasp-procman)
 vsgrasp_add_test(test_servo_control SOURCES test_servo_control.cpp LIBS vsgrasp_servo vsgrasp_sim_physics)
 vsgrasp_add_test(test_servo_state_machine SOURCES test_servo_state_machine.cpp LIBS vsgrasp_servo vsgrasp_sim_physics)
+vsgrasp_add_test(test_trials SOURCES test_trials.cpp LIBS vsgrasp_trials TIMEOUT 180)
+add_dependencies(test_trials vsgrasp-trials)

@@ -1,0 +1,22 @@
+# vsgrasp-trials: runs grasp trials against the simulator, records them and
+# writes the paper's tables and plots. Plain logic, one concept per file, in
+# the library; main.cpp only wires it to the command line.
+add_library(vsgrasp_trials
+  src/options.cpp
+  src/trial_plan.cpp
+  src/trial_record.cpp
+  src/trial_recorder.cpp
+  src/summary.cpp
+  src/csv_writer.cpp
+  src/json_summary.cpp
+  src/markdown_tables.cpp
+  src/gnuplot_scripts.cpp
+  src/child_process.cpp
+  src/binaries.cpp
+  src/progress.cpp
+  src/job.cpp)
+target_include_directories(vsgrasp_trials PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vsgrasp_trials PUBLIC vsgrasp_common vsgrasp_sim_physics CLI11::CLI11)
+
+add_executable(vsgrasp-trials src/main.cpp)
+target_link_libraries(vsgrasp-trials PRIVATE vsgrasp_trials)

@@ -1,0 +1,89 @@
+#pragma once
+// One job of the campaign: its own LCM URL and its own simulator, trackers
+// and servo (child processes), running trials one after the other.
+//
+// A trial: SERVO_CONTROL RESET; SIM_CONTROL RESET (seed, randomised
+// scenario) and wait for the simulator's new episode and a few frames;
+// SERVO_CONTROL RESET again and START (mode, gains); then the messages go
+// to a TrialRecorder until it has the outcome; SERVO_CONTROL STOP; the
+// trial_result_t is published on TRIAL_RESULT.
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/servo_control_t.hpp"
+#include "vsgrasp/servo_status_t.hpp"
+#include "vsgrasp/sim_control_t.hpp"
+#include "vsgrasp/sim_status_t.hpp"
+#include "vsgrasp/trials/child_process.hpp"
+#include "vsgrasp/trials/trial_recorder.hpp"
+
+namespace vsgrasp::trials {
+
+// A distinct multicast port per job and per runner (pid), ttl=0.
+std::string job_lcm_url(int job, long pid);
+
+struct ProcessCommand {
+  std::string name;
+  std::vector<std::string> argv;
+};
+// vsgrasp-sim --lockstep, both trackers and the servo on `url`, all on sim
+// time. Binaries are looked up with find_binary(name, bin_dir); the names
+// not found are appended to *missing.
+std::vector<ProcessCommand> job_process_commands(const std::string& bin_dir, const std::string& url,
+                                                 std::vector<std::string>* missing);
+// lcm-logger --lcm-url=URL -f FILE (it takes --lcm-url= but not -l URL).
+ProcessCommand logger_command(const std::string& lcm_logger, const std::string& url, const std::string& file);
+
+// SIM_CONTROL reset with `seed` and a randomised scenario, every field unset.
+sim_control_t make_sim_reset(int64_t seed, int64_t utime);
+// SERVO_CONTROL: RESET / STOP carry nothing; START carries the mode and,
+// with spec.override_gain, both gains.
+servo_control_t make_servo_control(int8_t command, const TrialSpec& spec, int64_t utime);
+
+struct JobConfig {
+  int job = 0;
+  std::string url;
+  std::string bin_dir;
+  std::string log_dir;        // OUT/logs/job<J>: the children's logs
+  std::string trial_log_dir;  // OUT/logs: trial<K>.lcmlog with keep_logs
+  bool keep_logs = false;
+  double startup_timeout_s = 120;
+  double silence_timeout_s = 30;  // wall s without SIM_STATUS during a trial
+  RecorderLimits limits;
+};
+
+class Job {
+ public:
+  explicit Job(JobConfig config);
+  ~Job();
+
+  // Starts the processes and waits until each has spoken on the bus.
+  bool start_processes(std::string* why);
+  void stop_processes();
+  // Runs one trial (restarting the processes first if the last one broke).
+  TrialRecord run_trial(const TrialSpec& spec);
+
+  const JobConfig& config() const { return config_; }
+
+ private:
+  bool wait_until(const std::function<bool()>& done, double wall_s);
+  std::string dead_child();
+
+  JobConfig config_;
+  std::unique_ptr<LcmNode> node_;
+  std::vector<std::unique_ptr<ChildProcess>> children_;
+  std::unique_ptr<ChildProcess> logger_;
+  TrialRecorder* recorder_ = nullptr;
+  bool need_restart_ = false;
+  bool have_sim_ = false, have_servo_ = false, have_hand_ = false, have_object_ = false;
+  sim_status_t sim_{};
+  servo_status_t servo_{};
+  uint64_t servo_count_ = 0;
+  std::chrono::steady_clock::time_point last_sim_wall_{};
+};
+
+}  // namespace vsgrasp::trials

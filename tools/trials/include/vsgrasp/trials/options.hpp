@@ -1,0 +1,58 @@
+#pragma once
+// The command line of vsgrasp-trials, parsed into plain options. Parsing is
+// separate from main so that it can be tested: a usage error is exit code 2.
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vsgrasp::trials {
+
+// vpAdaptiveGain(l0, linf, l0'): lambda(|e|) = (l0 - linf) exp(-l0' |e| / (l0 - linf)) + linf.
+struct Gain {
+  double l0 = 0.6, linf = 0.1, l0_slope = 3.0;
+};
+// "l0,linf,l0'" -> Gain; throws std::invalid_argument unless 0 < linf <= l0, l0' > 0.
+Gain parse_gain(const std::string& text);
+// "0.02,0.07,0.1" -> numbers; throws std::invalid_argument on an empty list or a bad number.
+std::vector<double> parse_number_list(const std::string& text);
+std::string format_gain(const Gain& g);
+
+// Arm gain of a sweep when --gain is not given (Lagadic's Pepper demo arm task).
+constexpr Gain kDefaultSweepArmGain{0.6, 0.1, 3.0};
+// Base gain sent with every gain override (the servo validates both).
+constexpr Gain kDefaultBaseGain{0.6, 0.07, 3.0};
+
+struct TrialsOptions {
+  int trials = 0;
+  long long seed = 0;
+  std::string mode = "pbvs";                 // "pbvs" | "open-loop"
+  int jobs = 1;
+  std::optional<Gain> gain;                  // --gain: arm gain override
+  Gain base_gain = kDefaultBaseGain;         // --base-gain
+  std::string out;                           // output folder
+  std::vector<double> sweep_linf;            // --sweep-linf
+  std::optional<int> plot_trial;             // --plot-trial K (campaign index)
+  double timeout_per_trial = 120.0;          // s of sim time
+  double verdict_grace = 4.0;                // s of sim time after DONE
+  double startup_timeout = 120.0;            // wall s for the job's processes to come up
+  bool keep_logs = false;
+  bool compare_open_loop = false;
+  bool no_plots = false;
+  std::string bin_dir;                       // "" = next to this executable, then $PATH
+  std::string lcm_url;                       // TRIAL_RESULT is also published here
+  std::string log_level = "info";
+};
+
+// Trials in the whole campaign (main mode, compared open loop, sweep).
+int campaign_size(const TrialsOptions& o);
+
+struct ParseResult {
+  int exit_code = -1;   // -1: go on; 0: --help printed; 2: usage error
+  std::string output;   // help text or the error message
+  TrialsOptions options;
+};
+
+// args without the program name.
+ParseResult parse_trials_arguments(const std::vector<std::string>& args);
+
+}  // namespace vsgrasp::trials

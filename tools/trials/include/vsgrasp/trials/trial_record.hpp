@@ -1,0 +1,62 @@
+#pragma once
+// What one trial produced: its outcome, times, errors, failure cause, and
+// one sample per servo cycle for the plots.
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "vsgrasp/trial_result_t.hpp"
+#include "vsgrasp/trials/trial_plan.hpp"
+
+namespace vsgrasp::trials {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The arm joints of ARM_COMMAND, in the order of the plots and the CSV.
+constexpr std::array<const char*, 5> kArmJointNames = {"RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll",
+                                                       "RWristYaw"};
+
+struct CycleSample {
+  double t = 0;                    // s since START (servo clock = sim time)
+  int8_t state = 0;
+  std::array<double, 6> error{};   // t (m), theta u (rad)
+  double error_translation = kNaN, error_rotation = kNaN, gain = kNaN;
+  std::array<double, 5> arm_velocity{};  // rad/s, kArmJointNames order (0 when not commanded)
+};
+
+struct StageTime {
+  std::string name;   // servo_status_t state_name
+  double seconds = 0;
+};
+
+struct TrialRecord {
+  TrialSpec spec;
+  bool success = false;         // SIM_STATUS.grasp_outcome == OUTCOME_SUCCESS, nothing else
+  bool reached_grasp = false;   // the servo entered GRASP
+  double time_to_grasp = kNaN;  // s, START to entering GRASP
+  double total_time = kNaN;     // s, START to the outcome
+  std::vector<StageTime> stages;  // non-terminal states in order of first visit
+  double final_error_translation = kNaN;  // m, last ARM_SERVO cycle before GRASP
+  double final_error_rotation = kNaN;     // rad
+  double min_joint_limit_margin = kNaN;   // rad, over the trial
+  std::string final_state;      // last servo state name
+  int8_t sim_outcome = 0;       // last SIM_STATUS.grasp_outcome
+  double box_lift = kNaN;       // m, last SIM_STATUS.box_lift
+  std::string failure_cause;    // "" on success
+  bool timed_out = false;
+  bool harness_error = false;   // the trial could not be run properly (process died, no answer)
+  std::vector<CycleSample> cycles;
+};
+
+// Seconds spent in the state `name` (0 if never visited).
+double stage_seconds(const TrialRecord& r, const std::string& name);
+// A failure cause with its numbers replaced by '#', so that causes can be counted.
+std::string failure_category(const std::string& cause);
+// OUTCOME_* as text ("NONE", "LIFTING", "SUCCESS", "DROPPED", "KNOCKED").
+std::string outcome_name(int8_t outcome);
+// The TRIAL_RESULT message of a record (gain NaN when the servo's own was used).
+trial_result_t to_trial_result(const TrialRecord& r, int64_t utime);
+
+}  // namespace vsgrasp::trials

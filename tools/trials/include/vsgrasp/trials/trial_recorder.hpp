@@ -1,0 +1,64 @@
+#pragma once
+// Bookkeeping of one trial from the message stream, without LCM: feed it the
+// SERVO_STATUS and SIM_STATUS messages in the order they arrive and it says
+// when the trial is over and what it gave.
+//
+//  - start(t): START was sent at sim time t. Statuses still IDLE are from
+//    before START and ignored; the first other status starts the clock.
+//  - Stage times: sim time between the servo's transitions, per state name.
+//  - Time to grasp: START to the first status in GRASP. Final errors: the
+//    last ARM_SERVO cycle before GRASP.
+//  - Success only by the simulator: SIM_STATUS.grasp_outcome == SUCCESS
+//    (at any time). After the servo's DONE the simulator gets `verdict_grace`
+//    sim seconds to say SUCCESS. FAILED / STOPPED end the trial with the
+//    servo's failure_reason; KNOCKED / DROPPED end it at once; so does
+//    `timeout` sim seconds (SIM_STATUS.utime) after START.
+#include <cstdint>
+#include <string>
+
+#include "vsgrasp/servo_status_t.hpp"
+#include "vsgrasp/sim_status_t.hpp"
+#include "vsgrasp/trials/trial_record.hpp"
+
+namespace vsgrasp::trials {
+
+struct RecorderLimits {
+  double timeout_s = 120.0;
+  double verdict_grace_s = 4.0;
+};
+
+class TrialRecorder {
+ public:
+  enum class Phase { NotStarted, Running, AwaitingVerdict, Finished };
+
+  TrialRecorder(TrialSpec spec, RecorderLimits limits);
+
+  void start(int64_t sim_utime);
+  void on_servo_status(const servo_status_t& m);
+  void on_sim_status(const sim_status_t& m);
+  // Ends the trial because the harness failed (a process died, silence...).
+  void abort(const std::string& cause);
+
+  Phase phase() const { return phase_; }
+  bool finished() const { return phase_ == Phase::Finished; }
+  const TrialRecord& record() const { return record_; }
+
+ private:
+  void close_stage(int64_t utime);
+  void finish(int64_t utime, const std::string& cause);
+  double since_start(int64_t utime) const;
+
+  RecorderLimits limits_;
+  TrialRecord record_;
+  Phase phase_ = Phase::NotStarted;
+  int64_t start_sim_ = 0;        // START sent
+  int64_t start_utime_ = 0;      // first non-IDLE status (0 before)
+  int64_t last_sim_ = 0, last_servo_ = 0;
+  int64_t verdict_deadline_ = 0, terminal_utime_ = 0;
+  bool servo_started_ = false, stage_open_ = false;
+  int8_t state_ = 0;
+  std::string state_name_;
+  int64_t state_entry_ = 0;
+};
+
+}  // namespace vsgrasp::trials

@@ -1,0 +1,64 @@
+#include "vsgrasp/trials/csv_writer.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace vsgrasp::trials {
+
+const std::vector<std::string> kStageColumns = {"ACQUIRE", "BASE_APPROACH", "ARM_PREPARE", "ARM_SERVO",
+                                                "GRASP",   "LIFT",          "HOLD"};
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string csv_number(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+void write_trials_csv(std::ostream& os, const std::vector<TrialRecord>& records) {
+  os << "trial,group,mode,seed,gain_override,gain_l0,gain_linf,gain_l0_slope,success,reached_grasp,"
+        "time_to_grasp_s,total_time_s,final_error_mm,final_error_deg,min_joint_limit_margin_deg,final_state,"
+        "sim_outcome,box_lift_mm,timed_out,harness_error,failure_category,failure_cause";
+  for (const auto& s : kStageColumns) os << ",time_" << s << "_s";
+  os << "\n";
+  for (const auto& r : records) {
+    const bool g = r.spec.override_gain;
+    os << r.spec.index << "," << csv_field(r.spec.group) << "," << r.spec.mode << "," << r.spec.seed << ","
+       << (g ? 1 : 0) << "," << (g ? csv_number(r.spec.arm_gain.l0) : "") << ","
+       << (g ? csv_number(r.spec.arm_gain.linf) : "") << "," << (g ? csv_number(r.spec.arm_gain.l0_slope) : "")
+       << "," << (r.success ? 1 : 0) << "," << (r.reached_grasp ? 1 : 0) << "," << csv_number(r.time_to_grasp)
+       << "," << csv_number(r.total_time) << "," << csv_number(r.final_error_translation * 1e3) << ","
+       << csv_number(r.final_error_rotation * 180.0 / M_PI) << ","
+       << csv_number(r.min_joint_limit_margin * 180.0 / M_PI) << "," << csv_field(r.final_state) << ","
+       << outcome_name(r.sim_outcome) << "," << csv_number(r.box_lift * 1e3) << "," << (r.timed_out ? 1 : 0) << ","
+       << (r.harness_error ? 1 : 0) << "," << csv_field(r.success ? "" : failure_category(r.failure_cause)) << ","
+       << csv_field(r.failure_cause);
+    for (const auto& s : kStageColumns) os << "," << csv_number(stage_seconds(r, s));
+    os << "\n";
+  }
+}
+
+void write_cycles_csv(std::ostream& os, const TrialRecord& r) {
+  os << "t_s,state,ex_m,ey_m,ez_m,etux_rad,etuy_rad,etuz_rad,error_translation_m,error_rotation_rad,gain";
+  for (const char* j : kArmJointNames) os << ",v_" << j;
+  os << "\n";
+  for (const auto& c : r.cycles) {
+    os << csv_number(c.t) << "," << static_cast<int>(c.state);
+    for (double e : c.error) os << "," << csv_number(e);
+    os << "," << csv_number(c.error_translation) << "," << csv_number(c.error_rotation) << "," << csv_number(c.gain);
+    for (double v : c.arm_velocity) os << "," << csv_number(v);
+    os << "\n";
+  }
+}
+
+}  // namespace vsgrasp::trials

@@ -1,0 +1,144 @@
+#include "vsgrasp/trials/options.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "vsgrasp/common/lcm_node.hpp"
+
+namespace vsgrasp::trials {
+
+std::vector<double> parse_number_list(const std::string& text) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      throw std::invalid_argument("'" + item + "' is not a number");
+    }
+    while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
+    if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument("'" + item + "' is not a number");
+    out.push_back(v);
+  }
+  if (out.empty()) throw std::invalid_argument("empty list");
+  return out;
+}
+
+Gain parse_gain(const std::string& text) {
+  const std::vector<double> v = parse_number_list(text);
+  if (v.size() != 3) throw std::invalid_argument("a gain is three numbers l0,linf,l0' (got '" + text + "')");
+  Gain g{v[0], v[1], v[2]};
+  if (!(g.linf > 0) || !(g.l0 >= g.linf) || !(g.l0_slope > 0))
+    throw std::invalid_argument("a gain needs 0 < linf <= l0 and l0' > 0 (got '" + text + "')");
+  return g;
+}
+
+std::string format_gain(const Gain& g) {
+  std::ostringstream os;
+  os << g.l0 << "," << g.linf << "," << g.l0_slope;
+  return os.str();
+}
+
+int campaign_size(const TrialsOptions& o) {
+  int groups = 1 + (o.compare_open_loop ? 1 : 0) + static_cast<int>(o.sweep_linf.size());
+  return groups * o.trials;
+}
+
+ParseResult parse_trials_arguments(const std::vector<std::string>& args) {
+  ParseResult r;
+  TrialsOptions& o = r.options;
+  o.lcm_url = default_lcm_url();
+  std::string gain_text, base_gain_text, sweep_text;
+  int plot_trial = -1;
+
+  CLI::App app{"vsgrasp-trials: grasp trials against the simulator (success by the simulator's criterion), "
+               "the paper's Table 1 and 2 and the error / joint velocity plots of one trial"};
+  app.add_option("--trials", o.trials, "trials per method (and per swept linf value)")->required()
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--seed", o.seed, "seed of trial 0; trial i uses seed + i (same seeds for every method)")->required();
+  app.add_option("--mode", o.mode, "pbvs | open-loop")->required()->check(CLI::IsMember({"pbvs", "open-loop"}));
+  app.add_option("--jobs", o.jobs, "parallel jobs, each with its own LCM URL and processes")
+      ->check(CLI::Range(1, 16))->capture_default_str();
+  app.add_option("--gain", gain_text, "arm gain override l0,linf,l0' (default: the servo's configuration)");
+  app.add_option("--base-gain", base_gain_text, "base gain sent with a gain override (default 0.6,0.07,3)");
+  app.add_option("--out", o.out, "output folder (trials.csv, summary.json, summary.md, plots, logs)")->required();
+  app.add_option("--sweep-linf", sweep_text,
+                 "also run N trials per linf value (Table 1), l0 and l0' from --gain or 0.6 and 3");
+  app.add_option("--plot-trial", plot_trial, "campaign index of the trial to plot (default: first pbvs success, else 0)");
+  app.add_option("--timeout-per-trial", o.timeout_per_trial, "sim seconds from START before a trial times out")
+      ->capture_default_str();
+  app.add_option("--verdict-grace", o.verdict_grace, "sim seconds after DONE to wait for the simulator's SUCCESS")
+      ->capture_default_str();
+  app.add_option("--startup-timeout", o.startup_timeout, "wall seconds for a job's processes to come up")
+      ->capture_default_str();
+  app.add_flag("--keep-logs", o.keep_logs, "record every trial with lcm-logger into OUT/logs/trial<K>.lcmlog");
+  app.add_flag("--compare-open-loop", o.compare_open_loop, "after the pbvs trials run the same seeds open loop");
+  app.add_flag("--no-plots", o.no_plots, "do not run gnuplot");
+  app.add_option("--bin-dir", o.bin_dir, "folder of vsgrasp-sim, -servo, -hand-tracker, -object-tracker "
+                                         "(default: next to this executable, then $PATH)");
+  app.add_option("--lcm-url", o.lcm_url, "LCM URL where TRIAL_RESULT is also published (default: $LCM_DEFAULT_URL or " +
+                                             std::string(kDefaultLcmUrl) + ")")
+      ->capture_default_str();
+  app.add_option("--log-level", o.log_level, "debug, info, warn or error")
+      ->check(CLI::IsMember({"debug", "info", "warn", "error"}))
+      ->capture_default_str();
+
+  std::vector<std::string> store = {"vsgrasp-trials"};
+  store.insert(store.end(), args.begin(), args.end());
+  std::vector<const char*> argv;
+  for (const auto& s : store) argv.push_back(s.c_str());
+  std::ostringstream out, err;
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e, out, err);
+    r.output = out.str() + err.str();
+    r.exit_code = code == 0 ? 0 : 2;
+    return r;
+  }
+  auto usage = [&](const std::string& why) {
+    r.exit_code = 2;
+    r.output = "vsgrasp-trials: " + why + "\nRun with --help for more information.\n";
+    return r;
+  };
+  try {
+    if (!gain_text.empty()) o.gain = parse_gain(gain_text);
+  } catch (const std::invalid_argument& e) {
+    return usage(std::string("--gain: ") + e.what());
+  }
+  try {
+    if (!base_gain_text.empty()) o.base_gain = parse_gain(base_gain_text);
+  } catch (const std::invalid_argument& e) {
+    return usage(std::string("--base-gain: ") + e.what());
+  }
+  if (!sweep_text.empty()) {
+    try {
+      o.sweep_linf = parse_number_list(sweep_text);
+    } catch (const std::invalid_argument& e) {
+      return usage(std::string("--sweep-linf: ") + e.what());
+    }
+    const Gain g = o.gain.value_or(kDefaultSweepArmGain);
+    for (double v : o.sweep_linf)
+      if (!(v > 0) || v > g.l0) return usage("--sweep-linf: every linf needs 0 < linf <= l0 (" + std::to_string(g.l0) + ")");
+  }
+  if (!(o.timeout_per_trial > 0)) return usage("--timeout-per-trial must be positive");
+  if (!(o.verdict_grace >= 0)) return usage("--verdict-grace must not be negative");
+  if (!(o.startup_timeout > 0)) return usage("--startup-timeout must be positive");
+  if (o.compare_open_loop && o.mode != "pbvs") return usage("--compare-open-loop needs --mode pbvs");
+  if (plot_trial >= 0) {
+    if (plot_trial >= campaign_size(o))
+      return usage("--plot-trial " + std::to_string(plot_trial) + " is not a trial of this campaign (0.." +
+                   std::to_string(campaign_size(o) - 1) + ")");
+    o.plot_trial = plot_trial;
+  } else if (app.count("--plot-trial")) {
+    return usage("--plot-trial must not be negative");
+  }
+  return r;
+}
+
+}  // namespace vsgrasp::trials

@@ -1,0 +1,170 @@
+#include "vsgrasp/trials/trial_recorder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace vsgrasp::trials {
+
+using S = servo_status_t;
+
+namespace {
+
+bool terminal(int8_t s) { return s == S::STATE_DONE || s == S::STATE_FAILED || s == S::STATE_STOPPED; }
+
+std::string fmt(double v, int precision = 1) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(precision);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+TrialRecorder::TrialRecorder(TrialSpec spec, RecorderLimits limits) : limits_(limits) {
+  record_.spec = std::move(spec);
+}
+
+void TrialRecorder::start(int64_t sim_utime) {
+  phase_ = Phase::Running;
+  start_sim_ = sim_utime;
+  last_sim_ = sim_utime;
+}
+
+double TrialRecorder::since_start(int64_t utime) const {
+  const int64_t t0 = servo_started_ ? start_utime_ : start_sim_;
+  return static_cast<double>(utime - t0) * 1e-6;
+}
+
+void TrialRecorder::close_stage(int64_t utime) {
+  if (!stage_open_) return;
+  stage_open_ = false;
+  const double dt = std::max(0.0, static_cast<double>(utime - state_entry_) * 1e-6);
+  for (auto& s : record_.stages)
+    if (s.name == state_name_) {
+      s.seconds += dt;
+      return;
+    }
+  record_.stages.push_back({state_name_, dt});
+}
+
+void TrialRecorder::on_servo_status(const servo_status_t& m) {
+  if (phase_ != Phase::Running && phase_ != Phase::AwaitingVerdict) return;
+  if (!servo_started_) {
+    if (m.state == S::STATE_IDLE) return;  // from before START
+    servo_started_ = true;
+    start_utime_ = m.utime;
+    state_ = m.state;
+    state_name_ = m.state_name;
+    state_entry_ = m.utime;
+    stage_open_ = !terminal(m.state);
+    if (stage_open_) record_.stages.push_back({state_name_, 0.0});
+  } else if (m.state != state_) {
+    close_stage(m.utime);
+    state_ = m.state;
+    state_name_ = m.state_name;
+    state_entry_ = m.utime;
+    stage_open_ = !terminal(m.state) && phase_ == Phase::Running;
+    if (stage_open_ && std::none_of(record_.stages.begin(), record_.stages.end(),
+                                    [&](const StageTime& s) { return s.name == state_name_; }))
+      record_.stages.push_back({state_name_, 0.0});
+  }
+  last_servo_ = std::max(last_servo_, m.utime);
+  record_.final_state = m.state_name;
+
+  CycleSample c;
+  c.t = since_start(m.utime);
+  c.state = m.state;
+  for (int i = 0; i < 6; ++i) c.error[static_cast<std::size_t>(i)] = m.error[i];
+  c.error_translation = m.error_translation;
+  c.error_rotation = m.error_rotation;
+  c.gain = m.gain;
+  const std::size_t n = std::min<std::size_t>({static_cast<std::size_t>(std::max(0, m.ncommand)), m.command_name.size(),
+                                               m.command_velocity.size()});
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < kArmJointNames.size(); ++j)
+      if (m.command_name[i] == kArmJointNames[j]) c.arm_velocity[j] = m.command_velocity[i];
+  record_.cycles.push_back(c);
+
+  if (std::isfinite(m.min_joint_limit_margin) &&
+      !(m.min_joint_limit_margin >= record_.min_joint_limit_margin))  // also replaces NaN
+    record_.min_joint_limit_margin = m.min_joint_limit_margin;
+  if (m.state == S::STATE_ARM_SERVO && !record_.reached_grasp) {
+    record_.final_error_translation = m.error_translation;
+    record_.final_error_rotation = m.error_rotation;
+  }
+  if (m.state == S::STATE_GRASP && !record_.reached_grasp) {
+    record_.reached_grasp = true;
+    record_.time_to_grasp = since_start(m.utime);
+  }
+
+  if (phase_ != Phase::Running) return;
+  if (m.state == S::STATE_DONE) {
+    phase_ = Phase::AwaitingVerdict;
+    terminal_utime_ = m.utime;
+    verdict_deadline_ = std::max(last_sim_, m.utime) + static_cast<int64_t>(std::llround(limits_.verdict_grace_s * 1e6));
+  } else if (m.state == S::STATE_FAILED || m.state == S::STATE_STOPPED) {
+    terminal_utime_ = m.utime;
+    std::string cause = m.failure_reason;
+    if (cause.empty()) cause = "servo " + m.state_name + (m.transition_reason.empty() ? "" : ": " + m.transition_reason);
+    finish(m.utime, cause);
+  } else if (m.state == S::STATE_IDLE) {
+    finish(m.utime, "servo back in IDLE during the trial (" + m.transition_reason + ")");
+  }
+}
+
+void TrialRecorder::on_sim_status(const sim_status_t& m) {
+  if (phase_ != Phase::Running && phase_ != Phase::AwaitingVerdict) return;
+  last_sim_ = std::max(last_sim_, m.utime);
+  record_.sim_outcome = m.grasp_outcome;
+  record_.box_lift = m.box_lift;
+  if (m.grasp_outcome == sim_status_t::OUTCOME_SUCCESS) {
+    record_.success = true;
+    finish(m.utime, "");
+    return;
+  }
+  if (m.grasp_outcome == sim_status_t::OUTCOME_KNOCKED) {
+    finish(m.utime, "box knocked over or off the table (sim KNOCKED)");
+    return;
+  }
+  if (m.grasp_outcome == sim_status_t::OUTCOME_DROPPED) {
+    finish(m.utime, "box dropped after the lift (sim DROPPED)");
+    return;
+  }
+  if (phase_ == Phase::AwaitingVerdict && m.utime >= verdict_deadline_) {
+    finish(m.utime, "servo DONE but no SUCCESS from the simulator within " + fmt(limits_.verdict_grace_s) +
+                        " s (outcome " + outcome_name(m.grasp_outcome) + ", box lift " + fmt(m.box_lift * 1e3) +
+                        " mm, held " + fmt(m.hold_time) + " s)");
+    return;
+  }
+  if (phase_ == Phase::Running && static_cast<double>(m.utime - start_sim_) * 1e-6 > limits_.timeout_s) {
+    record_.timed_out = true;
+    finish(m.utime, "timeout after " + fmt(limits_.timeout_s) + " s sim in " +
+                        (servo_started_ ? state_name_ : std::string("IDLE (servo never started)")));
+  }
+}
+
+void TrialRecorder::abort(const std::string& cause) {
+  if (phase_ == Phase::Finished) return;
+  if (phase_ == Phase::NotStarted) {
+    phase_ = Phase::Finished;
+    record_.harness_error = true;
+    record_.failure_cause = cause;
+    return;
+  }
+  record_.harness_error = true;
+  finish(std::max(last_sim_, last_servo_), cause);
+}
+
+void TrialRecorder::finish(int64_t utime, const std::string& cause) {
+  // A terminal servo state closed its stage already; otherwise the current
+  // state lasted until now.
+  close_stage(std::max(utime, state_entry_));
+  record_.total_time = std::max(0.0, since_start(utime));
+  record_.failure_cause = cause;
+  if (record_.success) record_.failure_cause.clear();
+  phase_ = Phase::Finished;
+}
+
+}  // namespace vsgrasp::trials
