@@ -10,7 +10,7 @@
       <nb_mask>180</nb_mask>
     </mask>
     <range>
-      <tracking>10</tracking>
+      <tracking>16</tracking>
     </range>
     <contrast>
       <edge_threshold>7000</edge_threshold>

@@ -5,6 +5,6 @@ mode: pbvs
 base_gain: [0.6, 0.07, 3.0]     # reference code's base task
 arm_gain: [0.6, 0.1, 3.0]       # reference code's arm task
 stale_bound: 0.2                 # s
-hold_timeout: 5.0                # s
+hold_timeout: 10.0               # s
 arm_tolerance_translation: 0.001 # m
 arm_tolerance_rotation: 0.0175   # rad

@@ -150,6 +150,7 @@ int main(int argc, char** argv) {
   Clock clock = make_clock(common);
   bool need_init = initial.has_value();
   uint64_t processed = 0, tracked = 0;
+  int last_status = -1;
   log_info("features ", tracker->features_name(), ", LCM ", node->url());
   const NewestImageStats st = run_newest_image_loop(
       *node, image_channel, clock, [&](const camera_info_t& info) { tracker->set_camera(info); },
@@ -166,6 +167,11 @@ int main(int argc, char** argv) {
         m.utime = clock.is_sim() ? std::max(clock.now(), img.utime) : wall_utime();
         m.processing_us = wall_utime() - recv_utime;
         node->publish(out_channel, m);
+        if (m.status != last_status) {
+          static const char* names[] = {"LOST", "TRACKING", "INITIALISING"};
+          log_info("frame ", img.utime, ": ", names[m.status % 3], m.reason.empty() ? "" : " (" + m.reason + ")");
+          last_status = m.status;
+        }
         ++processed;
         if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
       });

@@ -64,7 +64,7 @@ ServoConfig load_servo_config(const std::string& path, ServoConfig c) {
       {"base_max_linear", dbl(c.base_max_linear)}, {"base_max_angular", dbl(c.base_max_angular)},
       {"base_tolerance_translation", dbl(c.base_tolerance_translation)},
       {"base_tolerance_rotation", dbl(c.base_tolerance_rotation)}, {"base_converged_cycles", integer(c.base_converged_cycles)},
-      {"head_track_gain", dbl(c.head_track_gain)}, {"head_max_speed", dbl(c.head_max_speed)},
+      {"head_track_gain", dbl(c.head_track_gain)}, {"head_max_speed", dbl(c.head_max_speed)}, {"head_dead_band", dbl(c.head_dead_band)},
       {"base_timeout", dbl(c.base_timeout)}, {"approach_height", dbl(c.approach_height)},
       {"prepare_joint_gain", dbl(c.prepare_joint_gain)}, {"prepare_tolerance", dbl(c.prepare_tolerance)},
       {"head_tolerance", dbl(c.head_tolerance)}, {"prepare_timeout", dbl(c.prepare_timeout)},

@@ -306,7 +306,7 @@ Eigen::Vector2d ServoStateMachine::head_look_at_hand_and_object() const {
 Eigen::Vector2d ServoStateMachine::head_look_at(const Eigen::Vector3d& p) const {
   double err = 0;
   Eigen::Vector2d v = kin_.head_pointing_velocity(robot_.head, p, config_.head_track_gain, &err);
-  if (err < 0.05) v.setZero();  // dead band: the head stays still while the object is near the centre
+  if (err < config_.head_dead_band) v.setZero();  // the head stays still while the target is near the centre
   return saturate_keep_direction(v, Eigen::Vector2d::Constant(config_.head_max_speed));
 }
 

@@ -14,7 +14,7 @@ struct ServoConfig {
   // Inputs.
   double stale_bound = 0.2;        // s: an input older than this is stale
   double pair_bound = 0.1;         // s: hand and object poses further apart than this are not used together
-  double hold_timeout = 5.0;       // s in HOLD before giving up
+  double hold_timeout = 10.0;      // s in HOLD before giving up (the object tracker re-detects within it)
 
   // ACQUIRE.
   int acquire_frames = 3;          // consecutive TRACKING object poses
@@ -28,13 +28,14 @@ struct ServoConfig {
   // Stage 1 (BASE_APPROACH).
   AdaptiveGainParams base_gain{0.6, 0.07, 3.0};
   bool base_single_dof = false;
-  double base_max_linear = 0.2;    // m/s (Pepper: 0.35 default, 0.55 max)
-  double base_max_angular = 0.4;   // rad/s
+  double base_max_linear = 0.15;   // m/s (Pepper: 0.35 default, 0.55 max; slower keeps the tracker on)
+  double base_max_angular = 0.25;  // rad/s
   double base_tolerance_translation = 0.01;  // m
   double base_tolerance_rotation = 0.035;    // rad (2 deg)
   int base_converged_cycles = 3;
   double head_track_gain = 1.5;    // 1/s, head pointing at the object
-  double head_max_speed = 0.5;     // rad/s
+  double head_max_speed = 0.3;     // rad/s (at 15 fps: 20 mrad, 12 px per frame at most)
+  double head_dead_band = 0.08;    // rad: the head stays still while the target is this close to the optical axis
   double base_timeout = 40;        // s
 
   // ARM_PREPARE.

@@ -1,0 +1,130 @@
+// vsgrasp-grasp: runs one grasp on a running system and reports it.
+// Optionally resets the simulator (a seed, randomised or the nominal lab),
+// sends SERVO_CONTROL START, follows SERVO_STATUS to DONE / FAILED / STOPPED
+// and, with a simulator, waits for its verdict (SIM_STATUS.grasp_outcome).
+// Exit 0: grasped (DONE and, in simulation, the simulator's SUCCESS);
+// 1: the grasp failed (the reason is printed); 2: usage or LCM error;
+// 3: nothing answered in time.
+#include <chrono>
+#include <cstdio>
+#include <map>
+
+#include "vsgrasp/common/cli.hpp"
+#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/common/log.hpp"
+#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/servo_control_t.hpp"
+#include "vsgrasp/servo_status_t.hpp"
+#include "vsgrasp/sim/scenario.hpp"
+#include "vsgrasp/sim_control_t.hpp"
+#include "vsgrasp/sim_status_t.hpp"
+
+using namespace vsgrasp;
+using S = servo_status_t;
+
+namespace {
+const char* outcome_name(int8_t o) {
+  switch (o) {
+    case sim_status_t::OUTCOME_NONE: return "NONE (box on the table)";
+    case sim_status_t::OUTCOME_LIFTING: return "LIFTING";
+    case sim_status_t::OUTCOME_SUCCESS: return "SUCCESS";
+    case sim_status_t::OUTCOME_DROPPED: return "DROPPED";
+    case sim_status_t::OUTCOME_KNOCKED: return "KNOCKED";
+    default: return "?";
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vsgrasp-grasp: start one grasp and wait for its outcome"};
+  CommonOptions common;
+  add_common_options(app, common);
+  std::string mode = "pbvs";
+  bool reset = false, randomise = false, no_sim = false;
+  int64_t seed = 1;
+  double timeout = 240;
+  app.add_option("--mode", mode, "pbvs | open-loop")->check(CLI::IsMember({"pbvs", "open-loop"}))->capture_default_str();
+  app.add_flag("--reset", reset, "reset the simulator first");
+  app.add_flag("--randomise", randomise, "with --reset: a randomised scenario drawn from --seed");
+  app.add_option("--seed", seed, "seed of the reset")->capture_default_str();
+  app.add_flag("--no-sim", no_sim, "real robot: do not wait for a simulator's verdict");
+  app.add_option("--timeout", timeout, "wall seconds before giving up")->capture_default_str();
+  if (int rc = parse_command_line(app, argc, argv, common, "vsgrasp-grasp"); rc >= 0) return rc;
+  auto node = open_lcm_node(common.lcm_url);
+  if (!node) return 2;
+
+  servo_status_t last{};
+  bool have_status = false;
+  int64_t start_utime = 0, done_utime = 0;
+  std::map<std::string, double> stage_time;
+  std::string last_state;
+  int8_t outcome = -1;
+  int64_t sim_utime = 0, sim_episode = -1;
+  node->subscribe<servo_status_t>("SERVO_STATUS", [&](const servo_status_t& m, const MessageInfo&) {
+    if (have_status && m.state_name != last_state)
+      log_info(last_state, " -> ", m.state_name, ": ", m.transition_reason);
+    last = m;
+    last_state = m.state_name;
+    have_status = true;
+  });
+  node->subscribe<sim_status_t>("SIM_STATUS", [&](const sim_status_t& m, const MessageInfo&) {
+    outcome = m.grasp_outcome;
+    sim_utime = m.utime;
+    sim_episode = m.episode;
+  });
+  using clk = std::chrono::steady_clock;
+  const auto deadline = clk::now() + std::chrono::duration<double>(timeout);
+  auto spin_until = [&](const std::function<bool()>& done) {
+    while (!done() && !shutdown_requested() && clk::now() < deadline) node->handle(0.05);
+    return done();
+  };
+  if (!spin_until([&] { return have_status && (no_sim || sim_utime > 0); })) {
+    log_error("no SERVO_STATUS", no_sim ? "" : " or SIM_STATUS", " on ", node->url(), ": is the system up?");
+    return 3;
+  }
+  servo_control_t ctl{};
+  ctl.command = servo_control_t::COMMAND_RESET;
+  node->publish("SERVO_CONTROL", ctl);
+  if (reset && !no_sim) {
+    sim_control_t r{};
+    r.command = sim_control_t::COMMAND_RESET;
+    r.seed = seed;
+    r.scenario = sim::unset_scenario_message(randomise);
+    const int64_t episode = sim_episode;
+    node->publish("SIM_CONTROL", r);
+    if (!spin_until([&] { return sim_episode > episode; })) {
+      log_error("the simulator did not reset");
+      return 3;
+    }
+  }
+  ctl.command = servo_control_t::COMMAND_START;
+  ctl.mode = mode;
+  node->publish("SERVO_CONTROL", ctl);
+  const auto t0 = clk::now();
+  spin_until([&] { return last.state == S::STATE_ACQUIRE || last.state == S::STATE_FAILED; });
+  start_utime = last.utime;
+  const bool ended = spin_until([&] {
+    return last.state == S::STATE_DONE || last.state == S::STATE_FAILED || last.state == S::STATE_STOPPED;
+  });
+  if (!ended) {
+    log_error("no outcome within ", timeout, " s (state ", last.state_name, ")");
+    return 3;
+  }
+  done_utime = last.utime;
+  bool success = last.state == S::STATE_DONE;
+  if (!no_sim && success) {
+    // The simulator's criterion: lifted 5 cm and held 2 s.
+    const int64_t until = sim_utime + 4000000;
+    spin_until([&] { return outcome == sim_status_t::OUTCOME_SUCCESS || outcome == sim_status_t::OUTCOME_DROPPED ||
+                            outcome == sim_status_t::OUTCOME_KNOCKED || sim_utime > until; });
+    success = outcome == sim_status_t::OUTCOME_SUCCESS;
+  }
+  const double wall = std::chrono::duration<double>(clk::now() - t0).count();
+  std::printf("GRASP %s: mode %s, servo %s (%s), %s%.1f s robot time (%.1f s wall)\n", success ? "SUCCEEDED" : "FAILED",
+              mode.c_str(), last.state_name.c_str(),
+              last.failure_reason.empty() ? last.transition_reason.c_str() : last.failure_reason.c_str(),
+              no_sim ? "" : (std::string("simulator outcome ") + outcome_name(outcome) + ", ").c_str(),
+              static_cast<double>(done_utime - start_utime) * 1e-6, wall);
+  std::fflush(stdout);
+  return success ? 0 : 1;
+}
