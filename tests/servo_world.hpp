@@ -155,7 +155,7 @@ inline servo::GraspOffset taught_offset_in(ServoWorld& w) {
   g.cMdBox = w.cMo();
   g.head_yaw = w.head[0];
   g.head_pitch = w.head[1];
-  g.symmetry_order = 4;
+  g.symmetry_order = 0;
   g.taught = "kinematic test world";
   g.arm_taught.assign(w.arm.data(), w.arm.data() + 5);
   return g;

@@ -9,6 +9,7 @@
 // URL (procman.cfg's script "teach" starts them and runs this).
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <filesystem>
 #include <thread>
 
@@ -33,13 +34,15 @@ int main(int argc, char** argv) {
   add_common_options(app, common);
   std::string out = std::string(VSGRASP_MODELS_DIR) + "/grasp_offset.yaml";
   std::string model_path = std::string(VSGRASP_MODELS_DIR) + "/pepper.urdf";
-  double ahead = 0.26, right = 0.20, head_yaw = -0.55, head_pitch = -0.2, timeout = 30;
+  double ahead = 0.26, right = 0.20, head_yaw = NAN, head_pitch = NAN, aim_below = 0.02, timeout = 120;
   app.add_option("--out", out, "file the servo writes")->capture_default_str();
   app.add_option("--model", model_path, "nominal robot model")->capture_default_str();
   app.add_option("--box-ahead", ahead, "box centre ahead of the torso (m)")->capture_default_str();
   app.add_option("--box-right", right, "box centre right of the torso (m)")->capture_default_str();
-  app.add_option("--head-yaw", head_yaw, "head yaw at the teach (rad)")->capture_default_str();
-  app.add_option("--head-pitch", head_pitch, "head pitch at the teach (rad)")->capture_default_str();
+  app.add_option("--head-yaw", head_yaw, "head yaw at the teach (rad; default: aimed at the box)");
+  app.add_option("--head-pitch", head_pitch, "head pitch at the teach (rad; default: aimed at the box)");
+  app.add_option("--aim-below", aim_below, "aim the camera this far below the box centre (m): the hand covers its top")
+      ->capture_default_str();
   app.add_option("--timeout", timeout, "wall seconds to wait for the trackers and the servo")->capture_default_str();
   if (int rc = parse_command_line(app, argc, argv, common, "vsgrasp-teach-grasp"); rc >= 0) return rc;
 
@@ -69,6 +72,15 @@ int main(int argc, char** argv) {
   }
   const vpHomogeneousMatrix tMh = kin.tMh(ik.q);
   const double yaw = std::atan2(tMh[1][0], tMh[0][0]);
+  // The head aims at the box (below its centre: the hand hides the top), so
+  // that stage 2 sees the hand and most of the box.
+  if (!std::isfinite(head_yaw) || !std::isfinite(head_pitch)) {
+    const vpHomogeneousMatrix tMb = bMt.inverse() * vpHomogeneousMatrix(ahead, -right, table_top + box_h / 2 - aim_below, 0, 0, 0);
+    Eigen::Vector2d q(0, 0);
+    for (int i = 0; i < 200; ++i) q += 0.05 * kin.head_pointing_velocity(q, Eigen::Vector3d(tMb[0][3], tMb[1][3], tMb[2][3]), 1.0);
+    if (!std::isfinite(head_yaw)) head_yaw = q[0];
+    if (!std::isfinite(head_pitch)) head_pitch = q[1];
+  }
 
   sim_control_t reset{};
   reset.command = sim_control_t::COMMAND_RESET;

@@ -60,7 +60,8 @@ GraspOffset load_grasp_offset(const std::string& path) {
       std::abs(g.head_pitch) > 0.8)
     head.fail("head angles must be finite and within the head's limits");
   g.symmetry_order = root->get_int("symmetry_order", 1);
-  if (g.symmetry_order < 1 || g.symmetry_order > 8) root->child("symmetry_order").fail("must be 1..8");
+  if (g.symmetry_order < 0 || g.symmetry_order > 8)
+    root->child("symmetry_order").fail("must be 0 (any rotation about z) or 1..8");
   g.taught = root->get_string("taught", "");
   if (root->has("arm")) {
     g.arm_taught = root->get_doubles("arm", 5);
@@ -95,34 +96,44 @@ void save_grasp_offset(const GraspOffset& g, const std::string& path) {
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
 }
 
-vpHomogeneousMatrix closest_symmetric_offset(const vpHomogeneousMatrix& oMh_star, int n, const vpHomogeneousMatrix& cMo,
-                                            const vpHomogeneousMatrix& cMh_reference) {
-  vpHomogeneousMatrix best = oMh_star;
-  double best_d = INFINITY;
-  for (int k = 0; k < std::max(1, n); ++k) {
-    const vpHomogeneousMatrix cand = rz(2 * M_PI * k / std::max(1, n)) * oMh_star;
-    const double d = rotation_distance(cMo * cand, cMh_reference);
+namespace {
+// Rotation angle a about the object's z axis that minimises the rotation
+// distance between A Rz(a) B and C: sampled, then refined.
+double best_z_rotation(const vpHomogeneousMatrix& A, const vpHomogeneousMatrix& B, const vpHomogeneousMatrix& C, int n) {
+  auto cost = [&](double a) { return rotation_distance(A * rz(a) * B, C); };
+  const int k_max = n > 0 ? n : 72;
+  double best = 0, best_d = INFINITY;
+  for (int k = 0; k < k_max; ++k) {
+    const double a = 2 * M_PI * k / k_max;
+    const double d = cost(a);
     if (d < best_d) {
       best_d = d;
-      best = cand;
+      best = a;
     }
   }
+  if (n == 0) {  // continuous: golden-section search around the best sample
+    double lo = best - 2 * M_PI / k_max, hi = best + 2 * M_PI / k_max;
+    for (int i = 0; i < 40; ++i) {
+      const double m1 = hi - (hi - lo) * 0.618, m2 = lo + (hi - lo) * 0.618;
+      if (cost(m1) < cost(m2)) hi = m2;
+      else lo = m1;
+    }
+    best = 0.5 * (lo + hi);
+  }
   return best;
+}
+}  // namespace
+
+vpHomogeneousMatrix closest_symmetric_offset(const vpHomogeneousMatrix& oMh_star, int n, const vpHomogeneousMatrix& cMo,
+                                            const vpHomogeneousMatrix& cMh_reference) {
+  if (n == 1) return oMh_star;
+  return rz(best_z_rotation(cMo, oMh_star, cMh_reference, n)) * oMh_star;
 }
 
 vpHomogeneousMatrix closest_symmetric_object_pose(const vpHomogeneousMatrix& desired, int n,
                                                  const vpHomogeneousMatrix& measured) {
-  vpHomogeneousMatrix best = desired;
-  double best_d = INFINITY;
-  for (int k = 0; k < std::max(1, n); ++k) {
-    const vpHomogeneousMatrix cand = desired * rz(2 * M_PI * k / std::max(1, n));
-    const double d = rotation_distance(cand, measured);
-    if (d < best_d) {
-      best_d = d;
-      best = cand;
-    }
-  }
-  return best;
+  if (n == 1) return desired;
+  return desired * rz(best_z_rotation(desired, vpHomogeneousMatrix(), measured, n));
 }
 
 }  // namespace vsgrasp::servo

@@ -66,10 +66,12 @@ ServoConfig load_servo_config(const std::string& path, ServoConfig c) {
       {"base_tolerance_rotation", dbl(c.base_tolerance_rotation)}, {"base_converged_cycles", integer(c.base_converged_cycles)},
       {"head_track_gain", dbl(c.head_track_gain)}, {"head_max_speed", dbl(c.head_max_speed)}, {"head_dead_band", dbl(c.head_dead_band)},
       {"base_timeout", dbl(c.base_timeout)}, {"approach_height", dbl(c.approach_height)},
-      {"prepare_joint_gain", dbl(c.prepare_joint_gain)}, {"prepare_tolerance", dbl(c.prepare_tolerance)},
+      {"prepare_joint_gain", dbl(c.prepare_joint_gain)}, {"cartesian_gain", dbl(c.cartesian_gain)},
+      {"cartesian_speed", dbl(c.cartesian_speed)}, {"cartesian_tolerance", dbl(c.cartesian_tolerance)},
+      {"approach_back", dbl(c.approach_back)}, {"prepare_tolerance", dbl(c.prepare_tolerance)},
       {"head_tolerance", dbl(c.head_tolerance)}, {"prepare_timeout", dbl(c.prepare_timeout)},
       {"arm_gain", gain(c.arm_gain)}, {"control_rotation_z", boolean(c.control_rotation_z)},
-      {"joint_limit_avoidance", boolean(c.joint_limit_avoidance)}, {"avoidance_rho", dbl(c.avoidance.rho)},
+      {"joint_limit_avoidance", boolean(c.joint_limit_avoidance)}, {"latch_object", boolean(c.latch_object)}, {"avoidance_rho", dbl(c.avoidance.rho)},
       {"avoidance_rho1", dbl(c.avoidance.rho1)}, {"avoidance_lambda_tune", dbl(c.avoidance.lambda_tune)},
       {"arm_max_speed", dbl(c.arm_max_speed)}, {"approach_tolerance", dbl(c.approach_tolerance)},
       {"arm_tolerance_translation", dbl(c.arm_tolerance_translation)},
@@ -81,6 +83,10 @@ ServoConfig load_servo_config(const std::string& path, ServoConfig c) {
       {"lift_speed", dbl(c.lift_speed)}, {"lift_hold", dbl(c.lift_hold)}, {"grasp_timeout", dbl(c.grasp_timeout)},
       {"lift_timeout", dbl(c.lift_timeout)}, {"open_loop_object_frames", integer(c.open_loop_object_frames)},
       {"grasp_offset_file", str(c.grasp_offset_file)}, {"mode", str(c.mode)},
+      {"carry_hand", Setter([&c](const ConfigNode& n) {
+         const auto v = n.as_doubles(3);
+         for (int i = 0; i < 3; ++i) c.carry_hand[i] = v[static_cast<std::size_t>(i)];
+       })},
   };
   for (const auto& k : root->keys()) {
     auto it = keys.find(k);

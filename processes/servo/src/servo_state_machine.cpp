@@ -43,6 +43,10 @@ std::string fmt(double v, int prec = 1) {
   return os.str();
 }
 vpHomogeneousMatrix tz(double d) { return vpHomogeneousMatrix(0, 0, d, 0, 0, 0); }
+// The pose projected on the floor plane: (x, y, 0) and the yaw of its x axis.
+vpHomogeneousMatrix planar_pose(const vpHomogeneousMatrix& M) {
+  return vpHomogeneousMatrix(M[0][3], M[1][3], 0, 0, 0, std::atan2(M[1][0], M[0][0]));
+}
 ArmPbvsOptions arm_options(const ServoConfig& c) {
   ArmPbvsOptions o;
   o.gain = c.arm_gain;
@@ -84,7 +88,18 @@ ServoStateMachine::ServoStateMachine(std::shared_ptr<const RobotModel> model, Se
       config_((config.validate(), config)),
       offset_(std::move(offset)),
       arm_pbvs_(kin_.arm(), kin_.eMh(), arm_options(config_)),
-      base_pbvs_(base_options(config_)) {}
+      base_pbvs_(base_options(config_)) {
+  // The carry posture: IK of the carry hand position, palm down.
+  const vpHomogeneousMatrix bMh(config_.carry_hand[0], config_.carry_hand[1], config_.carry_hand[2], 0, 0, 0);
+  IkOptions o;
+  o.weights << 1, 1, 1, 0.3, 0.3, 0.0;
+  Eigen::VectorXd seed(5);
+  seed << 0.3, -0.3, 0.0, 0.5, 0.0;
+  const IkResult r = solve_ik(kin_.gripper(), to_eigen(kin_.bMt().inverse() * bMh), seed, o);
+  if (r.position_error > 0.01)
+    throw std::invalid_argument("carry_hand is out of the arm's reach (IK " + fmt(r.position_error * 1e3) + " mm)");
+  q_carry_ = r.q;
+}
 
 ServoStateMachine::~ServoStateMachine() = default;
 
@@ -267,7 +282,7 @@ std::string ServoStateMachine::needs(State s, int64_t now) const {
   if (age > config_.stale_bound) return "robot state stale (" + fmt(age * 1e3, 0) + " ms old)";
   const bool open_loop = config_.mode == "open-loop";
   const bool need_object = s == S::STATE_BASE_APPROACH || (s == S::STATE_ARM_PREPARE && prepare_phase_ <= 1) ||
-                           (s == S::STATE_ARM_SERVO && !open_loop);
+                           (s == S::STATE_ARM_SERVO && !open_loop && !config_.latch_object);
   const bool need_hand = s == S::STATE_ARM_SERVO && !open_loop;
   if (need_object) {
     const std::string p = pose_problem(object_, "object", now);
@@ -292,6 +307,28 @@ Eigen::Vector2d ServoStateMachine::head_to(const Eigen::Vector2d& target) const 
 Eigen::Vector2d ServoStateMachine::head_look_at_object() const {
   const vpHomogeneousMatrix tMo = kin_.tMc(robot_.head) * object_.M;
   return head_look_at(Eigen::Vector3d(tMo[0][3], tMo[1][3], tMo[2][3]));
+}
+
+Eigen::Vector2d ServoStateMachine::stage2_head() const {
+  // The head keeps the hand and the grasp point in view: it aims at their
+  // midpoint (the grasp point from the latched object, or the tracker's).
+  // Eye-to-hand, the error does not depend on the camera's pose; a latched
+  // object is carried into the moved camera by the nominal head model, which
+  // costs about (head motion) x (head calibration error) x (distance): 2 mm
+  // for 0.15 rad of motion with 2 deg of error at 0.4 m.
+  const vpHomogeneousMatrix tMc = kin_.tMc(robot_.head);
+  if (!config_.latch_object && !object_.tracking()) return Eigen::Vector2d::Zero();
+  const vpHomogeneousMatrix tMg = tMc * stage2_object() * oMh_sel_;  // the grasp point
+  const vpHomogeneousMatrix tMh = hand_.tracking() ? tMc * hand_.M : kin_.tMh(robot_.arm);
+  return head_look_at(Eigen::Vector3d(0.5 * (tMg[0][3] + tMh[0][3]), 0.5 * (tMg[1][3] + tMh[1][3]),
+                                      0.5 * (tMg[2][3] + tMh[2][3])));
+}
+
+vpHomogeneousMatrix ServoStateMachine::stage2_object() const {
+  if (!config_.latch_object) return object_.M;
+  // Exact while the head is at the latch angles; if it has moved, the nominal
+  // head model carries the latched pose into the current camera.
+  return kin_.tMc(robot_.head).inverse() * kin_.tMc(head_latched_) * cMo_latched_;
 }
 
 Eigen::Vector2d ServoStateMachine::head_look_at_hand_and_object() const {
@@ -332,7 +369,7 @@ void ServoStateMachine::do_teach(int64_t now) {
   g.cMdBox = object_.M;
   g.head_yaw = robot_.head[0];
   g.head_pitch = robot_.head[1];
-  g.symmetry_order = offset_ ? offset_->symmetry_order : 4;
+  g.symmetry_order = offset_ ? offset_->symmetry_order : 0;
   g.arm_taught.assign(robot_.arm.data(), robot_.arm.data() + 5);
   g.taught = "teach mode, image utime " + std::to_string(object_.source_utime);
   teach_pending_ = false;
@@ -378,9 +415,13 @@ void ServoStateMachine::run_acquire(int64_t now, ServoCommands& c) {
 }
 
 void ServoStateMachine::run_base(int64_t now, ServoCommands& c) {
-  const vpHomogeneousMatrix bMo = kin_.bMc(robot_.head) * object_.M;
+  // The base moves in the plane: both poses are projected on the floor
+  // (x, y, yaw of the object's x axis), so that a tilt of the measured or the
+  // taught object (a few degrees of tracker error, times its 0.77 m height)
+  // does not turn into a position error.
+  const vpHomogeneousMatrix bMo = planar_pose(kin_.bMc(robot_.head) * object_.M);
   const vpHomogeneousMatrix bMo_taught =
-      kin_.bMc(Eigen::Vector2d(offset_->head_yaw, offset_->head_pitch)) * offset_->cMdBox;
+      planar_pose(kin_.bMc(Eigen::Vector2d(offset_->head_yaw, offset_->head_pitch)) * offset_->cMdBox);
   const vpHomogeneousMatrix bMo_des = closest_symmetric_object_pose(bMo_taught, offset_->symmetry_order, bMo);
   const BasePbvsOutput out = base_pbvs_.compute(BasePbvs::base_error(bMo_des, bMo));
   error_ = out.error;
@@ -390,6 +431,7 @@ void ServoStateMachine::run_base(int64_t now, ServoCommands& c) {
   c.base = saturate_keep_direction(
       out.velocity, Eigen::Vector3d(config_.base_max_linear, config_.base_max_linear, config_.base_max_angular));
   c.head = head_look_at_object();
+  c.arm = joint_move(q_carry_);
   if (error_t_ < config_.base_tolerance_translation && error_r_ < config_.base_tolerance_rotation) {
     if (++converged_count_ >= config_.base_converged_cycles) {
       c.base.setZero();
@@ -414,8 +456,15 @@ void ServoStateMachine::run_prepare(int64_t now, ServoCommands& c) {
       looks_.push_back(kin_.tMc(robot_.head) * object_.M);
       last_look_utime_ = object_.source_utime;
     }
-    if (static_cast<int>(looks_.size()) < (open_loop ? config_.open_loop_object_frames : 1)) return;
+    if (static_cast<int>(looks_.size()) < ((open_loop || config_.latch_object) ? config_.open_loop_object_frames : 1))
+      return;
     const vpHomogeneousMatrix tMo = mean_pose(looks_);
+    // The latched object: stage 2 uses this look (the object is static and the
+    // head holds still from here on), not the tracker's later poses, which the
+    // approaching hand occludes and drags (ViSP's edges and KLT points lock
+    // onto the hand's outline).
+    head_latched_ = robot_.head;
+    cMo_latched_ = kin_.tMc(robot_.head).inverse() * tMo;
     const vpHomogeneousMatrix tMh_taught = kin_.tMc(head_taught) * offset_->cMdBox * offset_->oMh_star;
     oMh_sel_ = closest_symmetric_offset(offset_->oMh_star, offset_->symmetry_order, tMo, tMh_taught);
     const KinematicChain& grip = kin_.gripper();
@@ -444,48 +493,91 @@ void ServoStateMachine::run_prepare(int64_t now, ServoCommands& c) {
       return;
     }
     if (getenv("VSGRASP_SERVO_DEBUG")) { const vpHomogeneousMatrix d = oMh_sel_ * offset_->oMh_star.inverse(); fprintf(stderr, "prepare: sym rot %.3f seed %zu q_pre %.3f %.3f %.3f %.3f %.3f (e %.4f) tMo %.3f %.3f %.3f vs taught %.3f %.3f %.3f\n", vpThetaUVector(d.getRotationMatrix()).getTheta(), offset_->arm_taught.size(), q_pre_[0], q_pre_[1], q_pre_[2], q_pre_[3], q_pre_[4], e_pre, tMo[0][3], tMo[1][3], tMo[2][3], (kin_.tMc(head_taught) * offset_->cMdBox)[0][3], (kin_.tMc(head_taught) * offset_->cMdBox)[1][3], (kin_.tMc(head_taught) * offset_->cMdBox)[2][3]); }
+    // Waypoints of the nominal model: first up to the pre-grasp height, short
+    // of the object (pulled back towards the torso), then across to the
+    // pre-grasp pose, so that the open fingers (6-7 cm below the palm) never
+    // sweep through the object.
+    tMh_pre_ = tMo * oMh_sel_ * tz(config_.approach_height);
+    tMh_grasp_ = tMo * oMh_sel_;
+    tMh_up_ = tMh_pre_;
+    const double r = std::hypot(tMh_pre_[0][3], tMh_pre_[1][3]);
+    const double back = std::min(config_.approach_back, 0.5 * r);
+    tMh_up_[0][3] -= back * tMh_pre_[0][3] / r;
+    tMh_up_[1][3] -= back * tMh_pre_[1][3] / r;
+    best_waypoint_distance_ = INFINITY;
+    waypoint_progress_utime_ = now;
     prepare_phase_ = 2;
     return;
   }
-  // Phase 2: joint motion to the pre-grasp posture, hand open; the head keeps
-  // hand and object in view.
-  c.arm = joint_move(q_pre_);
-  if (object_.tracking()) c.head = head_look_at_hand_and_object();
-  if ((q_pre_ - robot_.arm).cwiseAbs().maxCoeff() < config_.prepare_tolerance) {
+  if (prepare_phase_ == 2) {  // rise
+    double dist = 0;
+    c.arm = cartesian_move(tMh_up_, &dist);
+    c.head = stage2_head();
+    if (getenv("VSGRASP_SERVO_DEBUG")) fprintf(stderr, "rise dist %.4f q %.2f %.2f %.2f %.2f %.2f\n", dist, robot_.arm[0], robot_.arm[1], robot_.arm[2], robot_.arm[3], robot_.arm[4]);
+    // A via point: near enough, or no longer getting nearer (the arm's reach).
+    if (dist < best_waypoint_distance_ - 0.002) {
+      best_waypoint_distance_ = dist;
+      waypoint_progress_utime_ = now;
+    }
+    if (dist < 0.03 || static_cast<double>(now - waypoint_progress_utime_) * 1e-6 > 1.0) prepare_phase_ = 3;
+    return;
+  }
+  // Phase 3: across to the pre-grasp pose, hand open; the head keeps hand and
+  // object in view.
+  double dist = 0;
+  c.arm = cartesian_move(tMh_pre_, &dist);
+  c.head = stage2_head();
+  if (dist < config_.cartesian_tolerance) {
     c.arm.setZero();
     if (open_loop) {
-      transition(S::STATE_ARM_SERVO, "pre-grasp posture reached (open loop: to the IK grasp posture)", now);
+      transition(S::STATE_ARM_SERVO, "pre-grasp pose reached (open loop: down to the grasp pose of the one look)", now);
       return;
     }
     if (hand_.tracking() && pose_problem(hand_, "hand", now).empty()) {
-      transition(S::STATE_ARM_SERVO, "pre-grasp posture reached, hand TRACKING", now);
+      transition(S::STATE_ARM_SERVO, "pre-grasp pose reached, hand TRACKING", now);
       return;
     }
     if (hand_wait_since_ == 0) hand_wait_since_ = now;
     if (static_cast<double>(now - hand_wait_since_) * 1e-6 > 3.0)
-      fail("hand not visible at the pre-grasp posture (" + pose_problem(hand_, "hand", now) + ")", now,
-           S::STATE_FAILED);
+      fail("hand not visible at the pre-grasp pose (" + pose_problem(hand_, "hand", now) + ")", now, S::STATE_FAILED);
   }
+}
+
+Eigen::VectorXd ServoStateMachine::cartesian_move(const vpHomogeneousMatrix& tMh_target, double* distance) const {
+  // Resolved rate on the nominal model: the hand's position error (gain, speed
+  // limit) and its tilt error, the yaw about the vertical left free.
+  const Eigen::Isometry3d now = kin_.gripper().fk(robot_.arm);
+  const Eigen::Matrix<double, 6, 1> e = pose_error(now, to_eigen(tMh_target));
+  *distance = e.head<3>().norm();
+  Eigen::Matrix<double, 6, 1> v;
+  v.head<3>() = config_.cartesian_gain * e.head<3>();
+  if (v.head<3>().norm() > config_.cartesian_speed) v.head<3>() *= config_.cartesian_speed / v.head<3>().norm();
+  v.tail<3>() = config_.cartesian_gain * e.tail<3>();
+  Eigen::Matrix<double, 6, 1> w;
+  w << 1, 1, 1, 0.3, 0.3, 0.0;
+  const Eigen::MatrixXd J = w.asDiagonal() * kin_.gripper().jacobian_base(robot_.arm);
+  const Eigen::VectorXd qdot = J.completeOrthogonalDecomposition().solve((w.asDiagonal() * v).eval());
+  return saturate_keep_direction(qdot, Eigen::VectorXd::Constant(5, config_.arm_max_speed));
 }
 
 void ServoStateMachine::run_arm(int64_t now, ServoCommands& c) {
   if (config_.mode == "open-loop") {
+    // The baseline: down to the grasp pose computed from the one look, on the
+    // nominal model alone (the hand is not tracked).
     c.head = head_to(Eigen::Vector2d(offset_->head_yaw, offset_->head_pitch));
-    c.arm = joint_move(q_grasp_);
-    const double d = (q_grasp_ - robot_.arm).cwiseAbs().maxCoeff();
-    error_t_ = (kin_.tMh(q_grasp_).getTranslationVector() - kin_.tMh(robot_.arm).getTranslationVector()).frobeniusNorm();
+    double dist = 0;
+    c.arm = cartesian_move(tMh_grasp_, &dist);
+    error_t_ = dist;
     error_r_ = 0;
-    if (d < 0.01) {
+    if (dist < 0.002) {
       c.arm.setZero();
-      transition(S::STATE_GRASP, "open loop: at the IK grasp posture", now);
+      transition(S::STATE_GRASP, "open loop: at the grasp pose of the nominal model", now);
     }
     return;
   }
-  // Eye-to-hand: the error does not depend on the camera's pose, so the head
-  // may follow hand and object.
-  c.head = head_look_at_hand_and_object();
+  c.head = stage2_head();
   const double height = arm_phase_ == 0 ? config_.approach_height : 0.0;
-  const vpHomogeneousMatrix hsMh = ArmPbvs::hand_error(object_.M, oMh_sel_ * tz(height), hand_.M);
+  const vpHomogeneousMatrix hsMh = ArmPbvs::hand_error(stage2_object(), oMh_sel_ * tz(height), hand_.M);
   const ArmPbvsOutput out = arm_pbvs_.compute(hsMh, robot_.arm);
   error_ = out.error;
   gain_ = out.gain;

@@ -31,15 +31,18 @@ struct Picker {
 Scenario scenario_from_message(const sim_scenario_t& m, int64_t seed) {
   Scenario s;
   Picker pick{m.randomise, std::mt19937_64(static_cast<uint64_t>(seed))};
-  s.box_x = pick(m.box_xy_yaw[0], s.box_x, 0.53, 0.63);
+  // Ranges: the box near the table's edge, within the arm's reach of a robot
+  // whose body (0.095 m leg column, torso corners 0.1 m ahead) stops at the
+  // edge; any yaw (the hand grasps the 43 mm box at any yaw, see processes/README.md).
+  s.box_x = pick(m.box_xy_yaw[0], s.box_x, 0.50, 0.56);
   s.box_y = pick(m.box_xy_yaw[1], s.box_y, -0.16, 0.02);
-  s.box_yaw = pick(m.box_xy_yaw[2], s.box_yaw, -0.5, 0.5);
+  s.box_yaw = pick(m.box_xy_yaw[2], s.box_yaw, -0.785, 0.785);
   for (int i = 0; i < 3; ++i)
     if (std::isfinite(m.box_size[i])) s.box_size[i] = m.box_size[i];
   if (std::isfinite(m.box_mass)) s.box_mass = m.box_mass;
   s.robot_x = pick(m.robot_xy_yaw[0], s.robot_x, -0.05, 0.05);
   s.robot_y = pick(m.robot_xy_yaw[1], s.robot_y, -0.08, 0.08);
-  s.robot_yaw = pick(m.robot_xy_yaw[2], s.robot_yaw, -0.25, 0.25);
+  s.robot_yaw = pick(m.robot_xy_yaw[2], s.robot_yaw, -0.15, 0.15);
   if (m.num_start_joints != static_cast<int32_t>(m.start_joint_name.size()) ||
       m.start_joint_name.size() != m.start_joint_position.size())
     throw std::invalid_argument("start joints: names and positions disagree");

@@ -9,7 +9,8 @@
 //   head:  {HeadYaw: a, HeadPitch: b}
 //   arm:   [q1, q2, q3, q4, q5]   # optional: the arm joints at the teach (RShoulderPitch .. RWristYaw),
 //                                 # the seed of the pre-grasp IK so that it stays on the taught branch
-//   symmetry_order: 4     # rotations of the object about its z axis that look and grasp alike
+//   symmetry_order: 0     # rotations of the object about its z axis that grasp alike:
+//                         # n = every 2 pi / n, 0 = any (the 43 mm box: the hand lifts it at any yaw)
 //   taught: "free text: when and how"
 #include <string>
 #include <vector>
@@ -21,7 +22,7 @@ struct GraspOffset {
   vpHomogeneousMatrix oMh_star;
   vpHomogeneousMatrix cMdBox;
   double head_yaw = 0, head_pitch = 0;
-  int symmetry_order = 1;  // 1: no symmetry
+  int symmetry_order = 1;  // 1: no symmetry, 0: any rotation about z
   std::vector<double> arm_taught;  // empty, or the 5 arm joints at the teach
   std::string taught;
 };
@@ -34,12 +35,13 @@ void save_grasp_offset(const GraspOffset& g, const std::string& path);
 // The pose's (t, theta u) as written in the file, and back.
 vpHomogeneousMatrix pose_from_t_thetau(const double t[3], const double tu[3]);
 
-// Of the symmetric versions oMh* Rz_o(k 2pi/n) (rotations of the object about
-// its z axis, k = 0..n-1), the one whose cMh* is closest in rotation to
-// cMh_reference (e.g. the hand's current pose).
+// Of the symmetric versions Rz_o(a) oMh* (rotations of the object about its z
+// axis: a = k 2pi/n, k = 0..n-1, or any a for n = 0), the one whose cMh* is
+// closest in rotation to cMh_reference (e.g. the taught hand orientation).
 vpHomogeneousMatrix closest_symmetric_offset(const vpHomogeneousMatrix& oMh_star, int symmetry_order,
                                             const vpHomogeneousMatrix& cMo, const vpHomogeneousMatrix& cMh_reference);
-// Of the symmetric versions of the object frame, the desired pose cMdBox Rz(k) closest to cMo's rotation.
+// Of the symmetric versions of the object frame, the desired pose cMdBox Rz(a)
+// closest to cMo's rotation (n = 0: the one with the measured yaw about z).
 vpHomogeneousMatrix closest_symmetric_object_pose(const vpHomogeneousMatrix& desired, int symmetry_order,
                                                  const vpHomogeneousMatrix& measured);
 

@@ -33,14 +33,23 @@ struct ServoConfig {
   double base_tolerance_translation = 0.01;  // m
   double base_tolerance_rotation = 0.035;    // rad (2 deg)
   int base_converged_cycles = 3;
+  // While the base drives, the arm is carried with the hand here (base frame,
+  // m, palm down): above the object's top (the open fingers point forward at
+  // palm height), 10 cm right of where the object will be (outside the
+  // camera's lines of sight to it); the rest pose's hanging arm would catch the table.
+  double carry_hand[3] = {0.16, -0.32, 0.90};
   double head_track_gain = 1.5;    // 1/s, head pointing at the object
   double head_max_speed = 0.3;     // rad/s (at 15 fps: 20 mrad, 12 px per frame at most)
   double head_dead_band = 0.08;    // rad: the head stays still while the target is this close to the optical axis
   double base_timeout = 40;        // s
 
   // ARM_PREPARE.
-  double approach_height = 0.06;   // m above the grasp pose, along h* z
-  double prepare_joint_gain = 1.5; // 1/s
+  double approach_height = 0.07;   // m above the grasp pose, along h* z
+  double prepare_joint_gain = 1.5; // 1/s (joint moves: the carry posture)
+  double cartesian_gain = 1.5;     // 1/s (hand moves of the nominal model)
+  double cartesian_speed = 0.08;   // m/s
+  double cartesian_tolerance = 0.01; // m: waypoint reached
+  double approach_back = 0.05;     // m: the rise waypoint stops this far short of the pre-grasp pose
   double prepare_tolerance = 0.03; // rad
   double head_tolerance = 0.02;    // rad
   double prepare_timeout = 20;     // s
@@ -49,6 +58,12 @@ struct ServoConfig {
   AdaptiveGainParams arm_gain{0.6, 0.1, 3.0};
   bool control_rotation_z = false; // the 6th feature (rotation about the vertical)
   bool joint_limit_avoidance = true;
+  // Stage 2 uses the object pose seen (averaged over open_loop_object_frames)
+  // before the hand comes near, carried along the head's motion by the nominal
+  // head model, instead of the tracker's
+  // later poses, which the hand occludes and drags. The object is static
+  // (the base has stopped); false follows the tracker throughout.
+  bool latch_object = true;
   JointLimitAvoidanceOptions avoidance;
   double arm_max_speed = 0.4;      // rad/s per joint, direction kept
   double approach_tolerance = 0.01;  // m: pre-grasp reached, descend
@@ -70,7 +85,7 @@ struct ServoConfig {
   double grasp_timeout = 5, lift_timeout = 12;
 
   // Open-loop baseline.
-  int open_loop_object_frames = 5; // object poses averaged for the one look
+  int open_loop_object_frames = 5; // object poses averaged for the one look (and the latch)
 
   std::string grasp_offset_file;   // models/grasp_offset.yaml
   std::string mode = "pbvs";       // "pbvs" | "open-loop"

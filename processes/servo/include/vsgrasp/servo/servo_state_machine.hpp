@@ -99,8 +99,11 @@ class ServoStateMachine {
   Eigen::Vector2d head_to(const Eigen::Vector2d& target) const;
   Eigen::Vector2d head_look_at_object() const;
   Eigen::Vector2d head_look_at_hand_and_object() const;
+  Eigen::Vector2d stage2_head() const;
+  vpHomogeneousMatrix stage2_object() const;
   Eigen::Vector2d head_look_at(const Eigen::Vector3d& torso_point) const;
   Eigen::VectorXd joint_move(const Eigen::VectorXd& target) const;
+  Eigen::VectorXd cartesian_move(const vpHomogeneousMatrix& tMh_target, double* distance) const;
   double state_time(int64_t now) const;
   double state_timeout(State s) const;
 
@@ -131,7 +134,12 @@ class ServoStateMachine {
   int sweep_dir_ = -1, sweeps_ = 0;
   int converged_count_ = 0;
   int prepare_phase_ = 0;
-  Eigen::VectorXd q_pre_, q_grasp_;
+  Eigen::VectorXd q_pre_, q_grasp_, q_carry_;
+  vpHomogeneousMatrix tMh_pre_, tMh_grasp_, tMh_up_;
+  double best_waypoint_distance_ = 0;
+  Eigen::Vector2d head_latched_ = Eigen::Vector2d::Zero();
+  vpHomogeneousMatrix cMo_latched_;
+  int64_t waypoint_progress_utime_ = 0;  // ARM_PREPARE waypoints (torso frame, nominal)
   vpHomogeneousMatrix oMh_sel_;
   std::vector<vpHomogeneousMatrix> looks_;
   int64_t last_look_utime_ = 0;

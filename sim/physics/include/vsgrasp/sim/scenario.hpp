@@ -16,7 +16,7 @@ struct Scenario {
   double table_height = 0.70;       // top surface (m)
   double table_near_x = 0.45;       // near edge
   double table_depth = 0.60, table_width = 1.00;
-  double box_x = 0.58, box_y = -0.08, box_yaw = 0.0;
+  double box_x = 0.53, box_y = -0.08, box_yaw = 0.0;
   double box_size[3] = {0.043, 0.043, 0.141};
   double box_mass = 0.030;          // kg
   double box_friction = 1.0;
