@@ -596,7 +596,28 @@ void ServoStateMachine::run_arm(int64_t now, ServoCommands& c) {
     if (error_t_ < config_.approach_tolerance) {
       arm_phase_ = 1;
       descent_since_ = now;
+      best_arm_error_ = INFINITY;
+      arm_progress_utime_ = now;
     }
+    return;
+  }
+  // Contact: the palm resting on the object's top stops the descent short of
+  // a target that the trackers place a few mm low. The hand is then where the
+  // grasp needs it: no progress for stall_time, above the target (h* z > 0),
+  // within stall_translation.
+  if (error_t_ < best_arm_error_ - 0.0005) {
+    best_arm_error_ = error_t_;
+    arm_progress_utime_ = now;
+  }
+  const bool blocked = static_cast<double>(now - arm_progress_utime_) * 1e-6 > config_.stall_time &&
+                       error_t_ < config_.stall_translation && out.error[2] > 0 &&
+                       error_r_ < config_.settle_rotation;
+  if (blocked) {
+    c.arm.setZero();
+    transition(S::STATE_GRASP,
+               "stage 2 blocked on the object's top: " + fmt(error_t_ * 1e3, 2) + " mm, " +
+                   fmt(error_r_ * 180 / M_PI, 2) + " deg",
+               now);
     return;
   }
   const bool tight = error_t_ < config_.arm_tolerance_translation && error_r_ < config_.arm_tolerance_rotation;

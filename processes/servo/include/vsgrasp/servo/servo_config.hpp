@@ -70,9 +70,11 @@ struct ServoConfig {
   double arm_tolerance_translation = 0.001;  // m (reference code: 1 mm)
   double arm_tolerance_rotation = 0.0175;    // rad (1 deg)
   int arm_converged_cycles = 3;
-  double settle_time = 6.0;        // s in descent after which the looser bounds below are accepted
+  double settle_time = 10.0;       // s in descent after which the looser bounds below are accepted
   double settle_translation = 0.004;  // m
   double settle_rotation = 0.07;      // rad (4 deg)
+  double stall_time = 2.0;            // s without progress in descent, resting on the object: grasp
+  double stall_translation = 0.012;   // m: ... if the hand is this close (and above the target)
   double joint_danger_margin = 0.005; // rad from a limit: safe stop
   double arm_timeout = 60;          // s
 

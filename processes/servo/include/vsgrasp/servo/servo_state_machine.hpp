@@ -136,7 +136,8 @@ class ServoStateMachine {
   int prepare_phase_ = 0;
   Eigen::VectorXd q_pre_, q_grasp_, q_carry_;
   vpHomogeneousMatrix tMh_pre_, tMh_grasp_, tMh_up_;
-  double best_waypoint_distance_ = 0;
+  double best_waypoint_distance_ = 0, best_arm_error_ = 0;
+  int64_t arm_progress_utime_ = 0;
   Eigen::Vector2d head_latched_ = Eigen::Vector2d::Zero();
   vpHomogeneousMatrix cMo_latched_;
   int64_t waypoint_progress_utime_ = 0;  // ARM_PREPARE waypoints (torso frame, nominal)
