@@ -63,6 +63,9 @@ int main(int argc, char** argv) {
   app.add_option("--model", params.model, "CAD model (.cao)")->capture_default_str();
   app.add_option("--config", params.config, "ViSP tracker configuration (.xml)")->capture_default_str();
   app.add_option("--features", params.features, "edge, klt or edge+klt")->check(CLI::IsMember({"edge", "klt", "edge+klt"}))->capture_default_str();
+  app.add_option("--edge-factor", params.edge_factor, "edge+klt: weight of the moving edges against the KLT points")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   app.add_option("--max-projection-error", params.max_projection_error_deg, "LOST above this projection error (deg)")->capture_default_str();
   app.add_option("--min-features", params.min_features, "LOST below this many features")->capture_default_str();
   app.add_option("--init-pose", init_pose, "initial pose, ViSP .pos (tx ty tz thetaux thetauy thetauz)");

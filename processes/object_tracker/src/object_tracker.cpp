@@ -30,6 +30,14 @@ ObjectTracker::ObjectTracker(const ObjectTrackerParams& params) : params_(params
   }
   tracker_->setDisplayFeatures(false);
   tracker_->setProjectionErrorComputation(true);
+  if (params_.features == "edge+klt") {
+    // The weight of the moving edges against the KLT points in the joint
+    // estimate: the textured box's many straight lines pull moving-edge sites
+    // off the silhouette (see processes/README.md).
+    if (!(params_.edge_factor >= 0 && params_.edge_factor <= 1)) throw ModelFileError("edge_factor must be in [0, 1]");
+    tracker_->setFeatureFactors({{vpMbGenericTracker::EDGE_TRACKER, params_.edge_factor},
+                                 {vpMbGenericTracker::KLT_TRACKER, 1.0}});
+  }
 }
 
 ObjectTracker::~ObjectTracker() = default;

@@ -243,6 +243,8 @@ void ServoStateMachine::transition(State to, const std::string& reason, int64_t 
   if (to == S::STATE_ARM_SERVO) {
     arm_phase_ = 0;
     descent_since_ = 0;
+    best_arm_error_ = INFINITY;
+    arm_progress_utime_ = now;
   }
   if (to == S::STATE_LIFT) lift_top_since_ = 0;
 }
@@ -569,7 +571,14 @@ void ServoStateMachine::run_arm(int64_t now, ServoCommands& c) {
     c.arm = cartesian_move(tMh_grasp_, &dist);
     error_t_ = dist;
     error_r_ = 0;
-    if (dist < 0.002) {
+    if (dist < best_arm_error_ - 0.0005) {
+      best_arm_error_ = dist;
+      arm_progress_utime_ = now;
+    }
+    // The same contact rule as PBVS: resting on the object, no more progress.
+    const bool blocked = static_cast<double>(now - arm_progress_utime_) * 1e-6 > config_.stall_time &&
+                         dist < config_.stall_translation;
+    if (dist < 0.002 || blocked) {
       c.arm.setZero();
       transition(S::STATE_GRASP, "open loop: at the grasp pose of the nominal model", now);
     }

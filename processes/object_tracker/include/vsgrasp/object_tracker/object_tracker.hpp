@@ -24,6 +24,9 @@ struct ObjectTrackerParams {
   std::string model;                // .cao
   std::string config;               // ViSP tracker .xml
   std::string features = "edge+klt";  // "edge", "klt" or "edge+klt"
+  // edge+klt: weight of the moving edges (KLT points: 1). 0.3: on replayed
+  // simulator trials the median error fell from 19-24 mm to 1-3 mm.
+  double edge_factor = 0.3;
   double max_projection_error_deg = 35;  // ViSP's projection error, 0..90 deg
   double max_init_projection_error_deg = 20;  // stricter on the frame of a (re)initialisation
   int min_features = 25;            // moving-edge sites + KLT points

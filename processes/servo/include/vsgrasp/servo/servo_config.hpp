@@ -66,7 +66,7 @@ struct ServoConfig {
   bool latch_object = true;
   JointLimitAvoidanceOptions avoidance;
   double arm_max_speed = 0.4;      // rad/s per joint, direction kept
-  double approach_tolerance = 0.01;  // m: pre-grasp reached, descend
+  double approach_tolerance = 0.004; // m: pre-grasp reached, descend (a hand further off catches the top's edge)
   double arm_tolerance_translation = 0.001;  // m (reference code: 1 mm)
   double arm_tolerance_rotation = 0.0175;    // rad (1 deg)
   int arm_converged_cycles = 3;
