@@ -34,7 +34,7 @@ std::string shell_quote(const std::string& s) {
 
 std::string header(const PlotRequest& p, int height) {
   std::ostringstream os;
-  os << "set terminal " << p.terminal << " size 900," << height << "\n";
+  os << "set terminal " << p.terminal << " noenhanced size 900," << height << "\n";  // "ARM_SERVO" literally
   os << "set output " << gp_string(p.png_file) << "\n";
   os << "set grid\nset key outside right top\nset xlabel 'time since START (s)'\n";
   return os.str();
