@@ -87,6 +87,7 @@ TEST(SimRender, CameraSeesTheBoxWhereTheTruthPutsIt) {
   // pinhole model puts the box centre (a small box far away: centroid ~ centre).
   Scenario s;
   s.image_noise_sigma = 0;
+  s.robot_x = -1.0;  // the robot out of the free camera's view (the box is 0.08 m from the table's edge)
   SimWorld world(test::pepper_model());
   world.reset(s);
   const CameraSpec spec = pepper_camera(false);
