@@ -70,3 +70,5 @@ vsgrasp_add_test(test_servo_control SOURCES test_servo_control.cpp LIBS vsgrasp_
 vsgrasp_add_test(test_servo_state_machine SOURCES test_servo_state_machine.cpp LIBS vsgrasp_servo vsgrasp_sim_physics)
 vsgrasp_add_test(test_trials SOURCES test_trials.cpp LIBS vsgrasp_trials TIMEOUT 180)
 add_dependencies(test_trials vsgrasp-trials)
+vsgrasp_add_test(test_replay SOURCES test_replay.cpp LIBS vsgrasp_sim_physics TIMEOUT 240)
+add_dependencies(test_replay vsgrasp-sim vsgrasp-hand-tracker vsgrasp-object-tracker)
