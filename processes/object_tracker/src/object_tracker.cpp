@@ -1,5 +1,7 @@
 #include "vsgrasp/object_tracker/object_tracker.hpp"
 
+#include <iostream>
+
 #include <chrono>
 #include <cstring>
 #include <opencv2/calib3d.hpp>
@@ -23,6 +25,12 @@ ObjectTracker::ObjectTracker(const ObjectTrackerParams& params) : params_(params
   check_tracker_xml(params_.config);
   tracker_ = std::make_unique<vpMbGenericTracker>(1, type);
   try {
+    // ViSP 3.5 prints the model's contents ("> 8 points") on std::cout even
+    // when not verbose; stdout belongs to the caller (the benchmark's JSON).
+    struct QuietCout {
+      std::streambuf* saved = std::cout.rdbuf(nullptr);
+      ~QuietCout() { std::cout.rdbuf(saved); }
+    } quiet;
     tracker_->loadConfigFile(params_.config, false);
     tracker_->loadModel(params_.model, false);
   } catch (const vpException& e) {
