@@ -87,11 +87,20 @@ TEST(ObjectTracker, BrokenModelConfigAndPoseFilesAreNamedWithTheLine) {
   std::ofstream(dir + "/bad.pos") << "0.1 0.2 x\n";
   EXPECT_THROW(object::load_pos(dir + "/bad.pos"), object::ModelFileError);
   EXPECT_EQ(object::check_cao(source_path("models/box.cao")).faces_from_points, 6);
+  EXPECT_EQ(object::check_init_file(source_path("models/box.init")), 4);
+  std::ofstream(dir + "/bad.init") << "4\n0 0 0\n1 0 0\n# a comment\n0 1 zero\n0 0 1\n";
+  try {
+    object::check_init_file(dir + "/bad.init");
+    FAIL();
+  } catch (const object::ModelFileError& e) {
+    EXPECT_NE(std::string(e.what()).find(dir + "/bad.init:5: expected 3 numbers"), std::string::npos) << e.what();
+  }
   EXPECT_NO_THROW(object::check_tracker_xml(source_path("models/box.xml")));
 
   for (const auto& args : std::vector<std::vector<std::string>>{{"--model", dir + "/bad.cao"},
                                                                  {"--config", dir + "/bad.xml"},
                                                                  {"--init-pose", dir + "/bad.pos"},
+                                                                 {"--init-click", dir + "/bad.init"},
                                                                  {"--model", dir + "/missing.cao"},
                                                                  {"--camera", dir + "/missing.yaml"}}) {
     std::vector<std::string> a = {binary_path("vsgrasp-object-tracker"), "--lcm-url", private_lcm_url()};

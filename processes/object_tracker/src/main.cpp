@@ -1,3 +1,4 @@
+#include <cstdlib>
 // vsgrasp-object-tracker: OBJECT_POSE (cMo) of the box with ViSP's model-based
 // tracker (edges + KLT). Online: CAMERA_BOTTOM + CAMERA_BOTTOM_INFO in, the
 // newest image processed. Offline: --images or --video with --model,
@@ -69,6 +70,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-projection-error", params.max_projection_error_deg, "LOST above this projection error (deg)")->capture_default_str();
   app.add_option("--min-features", params.min_features, "LOST below this many features")->capture_default_str();
   app.add_option("--init-pose", init_pose, "initial pose, ViSP .pos (tx ty tz thetaux thetauy thetauz)");
+  std::string init_click;
+  app.add_option("--init-click", init_click, "manual initialisation: click the points of this .init file (needs a display)");
   std::string keypoints = std::string(VSGRASP_MODELS_DIR) + "/box_keypoints.bin";
   bool auto_init = false, no_auto_init = false;
   app.add_option("--keypoints", keypoints, "keypoint learning data for automatic (re)initialisation (vsgrasp-learn-box)")
@@ -89,6 +92,11 @@ int main(int argc, char** argv) {
     tracker = std::make_unique<ObjectTracker>(params);
     if (!calib.empty()) tracker->set_camera(load_calibration(calib));
     if (!init_pose.empty()) initial = load_pos(init_pose);
+    if (!init_click.empty()) {
+      check_init_file(init_click);
+      if (!std::getenv("DISPLAY") || !*std::getenv("DISPLAY"))
+        throw std::runtime_error("--init-click needs a display ($DISPLAY is not set): use --init-pose or --auto-init");
+    }
     const bool offline = !images.empty() || !video.empty();
     if ((offline && auto_init) || (!offline && !no_auto_init)) {
       auto kp = std::make_shared<KeypointInitialiser>();
@@ -102,8 +110,8 @@ int main(int argc, char** argv) {
   }
 
   if (!images.empty() || !video.empty()) {
-    if (!initial && !auto_init) {
-      log_error("offline mode needs --init-pose FILE or --auto-init");
+    if (!initial && !auto_init && init_click.empty()) {
+      log_error("offline mode needs --init-pose FILE, --init-click FILE.init or --auto-init");
       return 2;
     }
     std::string why;
@@ -136,6 +144,14 @@ int main(int argc, char** argv) {
         }
       }
       if (f.index == 0 && initial) tracker->init_from_pose(f.gray, *initial);
+      if (f.index == 0 && !initial && !init_click.empty()) {
+        try {
+          tracker->init_click(f.gray, init_click);
+        } catch (const std::exception& e) {
+          fatal = e.what();
+          return;
+        }
+      }
       const tracked_pose_t m = tracker->process(f.gray, f.index * 33333);
       if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
       csv_row(*os, f.index, f.name, m);
@@ -152,6 +168,7 @@ int main(int argc, char** argv) {
   if (!node) return 2;
   Clock clock = make_clock(common);
   bool need_init = initial.has_value();
+  bool need_click = !init_click.empty() && !initial;
   uint64_t processed = 0, tracked = 0;
   int last_status = -1;
   log_info("features ", tracker->features_name(), ", LCM ", node->url());
@@ -165,6 +182,14 @@ int main(int argc, char** argv) {
           } catch (const std::exception& e) {
             log_warn("initial pose: ", e.what());
           }
+        }
+        if (need_click && tracker->has_camera()) {
+          try {
+            tracker->init_click(to_gray_mat(img), init_click);
+          } catch (const std::exception& e) {
+            log_warn("manual initialisation: ", e.what());
+          }
+          need_click = false;
         }
         tracked_pose_t m = tracker->process(img);
         m.utime = clock.is_sim() ? std::max(clock.now(), img.utime) : wall_utime();

@@ -164,4 +164,32 @@ vpHomogeneousMatrix load_pos(const std::string& path) {
   return vpHomogeneousMatrix(v[0], v[1], v[2], v[3], v[4], v[5]);
 }
 
+int check_init_file(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw ModelFileError(path + ": cannot open the .init file");
+  std::vector<std::pair<int, std::string>> lines;  // non-empty lines without comments
+  std::string line;
+  for (int n = 1; std::getline(f, line); ++n) {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    if (line.find_first_not_of(" \t\r") != std::string::npos) lines.emplace_back(n, line);
+  }
+  if (lines.empty()) throw ModelFileError(path + ": empty .init file");
+  std::istringstream head(lines[0].second);
+  int count = 0;
+  if (!(head >> count) || count < 4)
+    throw ModelFileError(path + ":" + std::to_string(lines[0].first) + ": expected the number of points (4 or more)");
+  if (static_cast<int>(lines.size()) - 1 < count)
+    throw ModelFileError(path + ": " + std::to_string(count) + " points announced, " +
+                         std::to_string(lines.size() - 1) + " given");
+  for (int i = 1; i <= count; ++i) {
+    std::istringstream is(lines[static_cast<std::size_t>(i)].second);
+    double x, y, z;
+    if (!(is >> x >> y >> z) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+      throw ModelFileError(path + ":" + std::to_string(lines[static_cast<std::size_t>(i)].first) +
+                           ": expected 3 numbers x y z");
+  }
+  return count;
+}
+
 }  // namespace vsgrasp::object

@@ -1,6 +1,8 @@
 #include "vsgrasp/object_tracker/object_tracker.hpp"
 
+#include <cstdlib>
 #include <iostream>
+#include <visp3/gui/vpDisplayX.h>
 
 #include <chrono>
 #include <cstring>
@@ -77,6 +79,20 @@ void ObjectTracker::init_from_pose(const cv::Mat& gray, const vpHomogeneousMatri
   undistort(gray);
   tracker_->initFromPose(I_, cMo);
   cMo_ = cMo;
+  initialised_ = true;
+  last_.reset();
+}
+
+void ObjectTracker::init_click(const cv::Mat& gray, const std::string& init_file) {
+  // ViSP's manual initialisation: the user clicks the .init file's 3D points
+  // in a window (X11), the pose follows by vpPose.
+  if (!std::getenv("DISPLAY") || !*std::getenv("DISPLAY"))
+    throw std::runtime_error("--init-click needs a display ($DISPLAY is not set): use --init-pose or --auto-init");
+  check_init_file(init_file);
+  undistort(gray);
+  vpDisplayX display(I_, 0, 0, "vsgrasp-object-tracker: click the points of " + init_file);
+  tracker_->initClick(I_, init_file, true);
+  tracker_->getPose(cMo_);
   initialised_ = true;
   last_.reset();
 }

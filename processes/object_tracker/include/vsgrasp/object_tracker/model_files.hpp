@@ -24,5 +24,8 @@ struct CaoSummary {
 CaoSummary check_cao(const std::string& path);
 void check_tracker_xml(const std::string& path);
 vpHomogeneousMatrix load_pos(const std::string& path);
+// A ViSP .init file (the number of points, then x y z per point; '#'
+// comments): returns the number of points, at least 4.
+int check_init_file(const std::string& path);
 
 }  // namespace vsgrasp::object

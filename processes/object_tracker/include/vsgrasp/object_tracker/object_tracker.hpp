@@ -50,6 +50,9 @@ class ObjectTracker {
 
   // Starts tracking from a known pose (the .pos file, a click, a test).
   void init_from_pose(const cv::Mat& gray, const vpHomogeneousMatrix& cMo);
+  // Manual initialisation (ViSP initClick) with the .init file, in an X11
+  // window; throws std::runtime_error without a display or with a bad file.
+  void init_click(const cv::Mat& gray, const std::string& init_file);
   tracked_pose_t process(const image_t& image);
   tracked_pose_t process(const cv::Mat& gray, int64_t source_utime);
   bool initialised() const { return initialised_; }
