@@ -461,19 +461,19 @@ void ServoStateMachine::run_prepare(int64_t now, ServoCommands& c) {
     if (static_cast<int>(looks_.size()) < ((open_loop || config_.latch_object) ? config_.open_loop_object_frames : 1))
       return;
     const vpHomogeneousMatrix tMo = mean_pose(looks_);
-    // The latched object: stage 2 uses this look (the object is static and the
-    // head holds still from here on), not the tracker's later poses, which the
-    // approaching hand occludes and drags (ViSP's edges and KLT points lock
-    // onto the hand's outline).
+    // The latched object: stage 2 uses this look (the object is static; the
+    // head's later motion is carried by the nominal head model), not the
+    // tracker's later poses, which the approaching hand occludes and drags
+    // (ViSP's edges and KLT points lock onto the hand's outline).
     head_latched_ = robot_.head;
     cMo_latched_ = kin_.tMc(robot_.head).inverse() * tMo;
     const vpHomogeneousMatrix tMh_taught = kin_.tMc(head_taught) * offset_->cMdBox * offset_->oMh_star;
     oMh_sel_ = closest_symmetric_offset(offset_->oMh_star, offset_->symmetry_order, tMo, tMh_taught);
     const KinematicChain& grip = kin_.gripper();
-    // The hand's yaw about the vertical is not servoed (5 DOF). Two passes:
-    // first holding the taught yaw too, from the taught arm posture when the
-    // file has it, then with the yaw nearly free from there, so that stage 2
-    // starts on the taught branch, away from the joint limits.
+    // Reachability on the nominal model (IK from the taught arm posture when
+    // the file has it, first holding the taught yaw, then with the yaw nearly
+    // free: the hand's yaw about the vertical is not servoed with 5 DOF). The
+    // motion itself follows the Cartesian waypoints below.
     Eigen::VectorXd seed(5);
     seed << 0.3, -0.3, 0.0, 0.5, 0.0;
     if (offset_->arm_taught.size() == 5)
@@ -494,11 +494,10 @@ void ServoStateMachine::run_prepare(int64_t now, ServoCommands& c) {
            S::STATE_FAILED);
       return;
     }
-    if (getenv("VSGRASP_SERVO_DEBUG")) { const vpHomogeneousMatrix d = oMh_sel_ * offset_->oMh_star.inverse(); fprintf(stderr, "prepare: sym rot %.3f seed %zu q_pre %.3f %.3f %.3f %.3f %.3f (e %.4f) tMo %.3f %.3f %.3f vs taught %.3f %.3f %.3f\n", vpThetaUVector(d.getRotationMatrix()).getTheta(), offset_->arm_taught.size(), q_pre_[0], q_pre_[1], q_pre_[2], q_pre_[3], q_pre_[4], e_pre, tMo[0][3], tMo[1][3], tMo[2][3], (kin_.tMc(head_taught) * offset_->cMdBox)[0][3], (kin_.tMc(head_taught) * offset_->cMdBox)[1][3], (kin_.tMc(head_taught) * offset_->cMdBox)[2][3]); }
     // Waypoints of the nominal model: first up to the pre-grasp height, short
     // of the object (pulled back towards the torso), then across to the
-    // pre-grasp pose, so that the open fingers (6-7 cm below the palm) never
-    // sweep through the object.
+    // pre-grasp pose, so that the hand and its open fingers (they point
+    // forward, 8-10 cm past the palm) never sweep through the object.
     tMh_pre_ = tMo * oMh_sel_ * tz(config_.approach_height);
     tMh_grasp_ = tMo * oMh_sel_;
     tMh_up_ = tMh_pre_;
@@ -515,7 +514,6 @@ void ServoStateMachine::run_prepare(int64_t now, ServoCommands& c) {
     double dist = 0;
     c.arm = cartesian_move(tMh_up_, &dist);
     c.head = stage2_head();
-    if (getenv("VSGRASP_SERVO_DEBUG")) fprintf(stderr, "rise dist %.4f q %.2f %.2f %.2f %.2f %.2f\n", dist, robot_.arm[0], robot_.arm[1], robot_.arm[2], robot_.arm[3], robot_.arm[4]);
     // A via point: near enough, or no longer getting nearer (the arm's reach).
     if (dist < best_waypoint_distance_ - 0.002) {
       best_waypoint_distance_ = dist;
@@ -600,7 +598,6 @@ void ServoStateMachine::run_arm(int64_t now, ServoCommands& c) {
          S::STATE_FAILED);
     return;
   }
-  if (getenv("VSGRASP_SERVO_DEBUG")) fprintf(stderr, "arm phase %d t %.4f r %.4f q [%.3f %.3f %.3f %.3f %.3f] qdot [%.3f %.3f %.3f %.3f %.3f] gain %.2f margin %.3f\n", arm_phase_, error_t_, error_r_, robot_.arm[0], robot_.arm[1], robot_.arm[2], robot_.arm[3], robot_.arm[4], c.arm[0], c.arm[1], c.arm[2], c.arm[3], c.arm[4], gain_, margin);
   if (arm_phase_ == 0) {
     if (error_t_ < config_.approach_tolerance) {
       arm_phase_ = 1;

@@ -6,8 +6,8 @@
 // velocity at once, resume when it is back, FAILED after hold_timeout), and
 // FAILED / STOPPED as safe stops (zero velocity; the hand keeps its grip).
 // `--mode open-loop` shares every state and safety rule; only ARM_PREPARE and
-// ARM_SERVO differ: one look at the object, IK on the nominal model, joint
-// motion without tracking the hand (the paper's MoveIt-only baseline).
+// ARM_SERVO differ: one look at the object, the grasp pose through the nominal
+// model, hand motion on that model without tracking the hand (the paper's MoveIt-only baseline).
 //
 // No LCM here: the process feeds the latest messages in and calls step() once
 // per camera image; step() returns the commands (stamped with that image's
