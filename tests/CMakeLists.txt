@@ -72,3 +72,5 @@ vsgrasp_add_test(test_trials SOURCES test_trials.cpp LIBS vsgrasp_trials TIMEOUT
 add_dependencies(test_trials vsgrasp-trials)
 vsgrasp_add_test(test_replay SOURCES test_replay.cpp LIBS vsgrasp_sim_physics TIMEOUT 240)
 add_dependencies(test_replay vsgrasp-sim vsgrasp-hand-tracker vsgrasp-object-tracker)
+vsgrasp_add_test(test_servo_process SOURCES test_servo_process.cpp LIBS vsgrasp_servo vsgrasp_sim_physics)
+add_dependencies(test_servo_process vsgrasp-servo)
