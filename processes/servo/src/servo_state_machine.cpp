@@ -573,9 +573,10 @@ void ServoStateMachine::run_arm(int64_t now, ServoCommands& c) {
       best_arm_error_ = dist;
       arm_progress_utime_ = now;
     }
-    // The same contact rule as PBVS: resting on the object, no more progress.
-    const bool blocked = static_cast<double>(now - arm_progress_utime_) * 1e-6 > config_.stall_time &&
-                         dist < config_.stall_translation;
+    // As a planner's trajectory would: once the motion has ended (reached, or
+    // no more progress for stall_time: resting on the object or the table),
+    // the hand closes wherever it is. The baseline has no way to know better.
+    const bool blocked = static_cast<double>(now - arm_progress_utime_) * 1e-6 > config_.stall_time;
     if (dist < 0.002 || blocked) {
       c.arm.setZero();
       transition(S::STATE_GRASP, "open loop: at the grasp pose of the nominal model", now);
