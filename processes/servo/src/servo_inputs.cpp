@@ -45,6 +45,10 @@ std::string read_joint_state(const joint_state_t& m, const RobotModel& model, Ro
     if (m.name[i] == "RHand") r.hand = m.position[i];
   }
   if (found_arm != 5 || found_head != 2) return "arm or head joints missing";
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(m.base_odometry[i])) return "base odometry is not finite";
+    r.odometry[i] = m.base_odometry[i];
+  }
   r.received = true;
   r.utime = m.utime;
   *out = r;

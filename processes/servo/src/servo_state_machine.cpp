@@ -191,6 +191,8 @@ std::string ServoStateMachine::on_control(const servo_control_t& m, int64_t now)
       }
       iteration_ = 0;
       acquire_count_ = 0;
+      one_look_.reset();
+      looks_.clear();
       sweeps_ = 0;
       hand_ordered_ = true;
       hand_mode_ = hand_command_t::MODE_OPEN;
@@ -283,7 +285,8 @@ std::string ServoStateMachine::needs(State s, int64_t now) const {
   const double age = static_cast<double>(now - robot_.utime) * 1e-6;
   if (age > config_.stale_bound) return "robot state stale (" + fmt(age * 1e3, 0) + " ms old)";
   const bool open_loop = config_.mode == "open-loop";
-  const bool need_object = s == S::STATE_BASE_APPROACH || (s == S::STATE_ARM_PREPARE && prepare_phase_ <= 1) ||
+  const bool looked = open_loop && one_look_.has_value();
+  const bool need_object = (s == S::STATE_BASE_APPROACH && !looked) || (s == S::STATE_ARM_PREPARE && prepare_phase_ <= 1 && !looked) ||
                            (s == S::STATE_ARM_SERVO && !open_loop && !config_.latch_object);
   const bool need_hand = s == S::STATE_ARM_SERVO && !open_loop;
   if (need_object) {
@@ -299,6 +302,10 @@ std::string ServoStateMachine::needs(State s, int64_t now) const {
              fmt(config_.pair_bound * 1e3, 0) + " ms)";
   }
   return "";
+}
+
+vpHomogeneousMatrix ServoStateMachine::odom_M_base() const {
+  return vpHomogeneousMatrix(robot_.odometry[0], robot_.odometry[1], 0, 0, 0, robot_.odometry[2]);
 }
 
 Eigen::Vector2d ServoStateMachine::head_to(const Eigen::Vector2d& target) const {
@@ -421,7 +428,19 @@ void ServoStateMachine::run_base(int64_t now, ServoCommands& c) {
   // (x, y, yaw of the object's x axis), so that a tilt of the measured or the
   // taught object (a few degrees of tracker error, times its 0.77 m height)
   // does not turn into a position error.
-  const vpHomogeneousMatrix bMo = planar_pose(kin_.bMc(robot_.head) * object_.M);
+  // The open-loop baseline looks once (5 poses averaged, before the base
+  // moves) and then drives on odometry alone; PBVS measures every image.
+  if (config_.mode == "open-loop" && !one_look_) {
+    if (object_.source_utime != last_look_utime_) {
+      looks_.push_back(odom_M_base() * kin_.bMc(robot_.head) * object_.M);
+      last_look_utime_ = object_.source_utime;
+    }
+    if (static_cast<int>(looks_.size()) < config_.open_loop_object_frames) return;
+    one_look_ = mean_pose(looks_);
+    looks_.clear();
+  }
+  const vpHomogeneousMatrix bMo = planar_pose(config_.mode == "open-loop" ? odom_M_base().inverse() * *one_look_
+                                                                          : kin_.bMc(robot_.head) * object_.M);
   const vpHomogeneousMatrix bMo_taught =
       planar_pose(kin_.bMc(Eigen::Vector2d(offset_->head_yaw, offset_->head_pitch)) * offset_->cMdBox);
   const vpHomogeneousMatrix bMo_des = closest_symmetric_object_pose(bMo_taught, offset_->symmetry_order, bMo);
@@ -432,7 +451,7 @@ void ServoStateMachine::run_base(int64_t now, ServoCommands& c) {
   error_r_ = config_.base_single_dof ? 0.0 : std::abs(out.error[5]);
   c.base = saturate_keep_direction(
       out.velocity, Eigen::Vector3d(config_.base_max_linear, config_.base_max_linear, config_.base_max_angular));
-  c.head = head_look_at_object();
+  c.head = config_.mode == "open-loop" ? Eigen::Vector2d::Zero() : head_look_at_object();
   c.arm = joint_move(q_carry_);
   if (error_t_ < config_.base_tolerance_translation && error_r_ < config_.base_tolerance_rotation) {
     if (++converged_count_ >= config_.base_converged_cycles) {
@@ -453,12 +472,15 @@ void ServoStateMachine::run_prepare(int64_t now, ServoCommands& c) {
     if ((head_taught - robot_.head).cwiseAbs().maxCoeff() < config_.head_tolerance) prepare_phase_ = 1;
     return;
   }
-  if (prepare_phase_ == 1) {  // look at the object (once, averaged, in open loop) and plan
-    if (object_.source_utime != last_look_utime_) {
+  if (prepare_phase_ == 1) {  // look at the object (averaged and latched; open loop: the one look) and plan
+    if (open_loop && one_look_) {
+      looks_.assign(1, kin_.bMt().inverse() * odom_M_base().inverse() * *one_look_);
+    } else if (object_.source_utime != last_look_utime_) {
       looks_.push_back(kin_.tMc(robot_.head) * object_.M);
       last_look_utime_ = object_.source_utime;
     }
-    if (static_cast<int>(looks_.size()) < ((open_loop || config_.latch_object) ? config_.open_loop_object_frames : 1))
+    if (!(open_loop && one_look_) &&
+        static_cast<int>(looks_.size()) < (config_.latch_object ? config_.open_loop_object_frames : 1))
       return;
     const vpHomogeneousMatrix tMo = mean_pose(looks_);
     // The latched object: stage 2 uses this look (the object is static; the

@@ -29,6 +29,7 @@ struct RobotInput {
   Eigen::VectorXd arm = Eigen::VectorXd::Zero(5);  // kArmJoints order
   Eigen::Vector2d head = Eigen::Vector2d::Zero();   // HeadYaw, HeadPitch
   double hand = 1.0;                                // RHand, 0 closed .. 1 open
+  Eigen::Vector3d odometry = Eigen::Vector3d::Zero();  // base x, y (m), yaw (rad) in the odometry frame
 };
 
 // "" if the message is acceptable, else why not. `child` is "o" or "h".

@@ -97,6 +97,7 @@ class ServoStateMachine {
   void run_grasp(int64_t now, ServoCommands& c);
   void run_lift(int64_t now, ServoCommands& c);
   Eigen::Vector2d head_to(const Eigen::Vector2d& target) const;
+  vpHomogeneousMatrix odom_M_base() const;
   Eigen::Vector2d head_look_at_object() const;
   Eigen::Vector2d head_look_at_hand_and_object() const;
   Eigen::Vector2d stage2_head() const;
@@ -143,6 +144,7 @@ class ServoStateMachine {
   int64_t waypoint_progress_utime_ = 0;  // ARM_PREPARE waypoints (torso frame, nominal)
   vpHomogeneousMatrix oMh_sel_;
   std::vector<vpHomogeneousMatrix> looks_;
+  std::optional<vpHomogeneousMatrix> one_look_;  // open loop: the object in the odometry frame, seen once
   int64_t last_look_utime_ = 0;
   int64_t hand_wait_since_ = 0;
   int arm_phase_ = 0;  // 0 approach (above), 1 descent
