@@ -12,7 +12,8 @@ add_library(vsgrasp_common
   src/cli.cpp
   src/hand_plate_layout.cpp
   src/calibration_file.cpp
-  src/newest_image_loop.cpp)
+  src/newest_image_loop.cpp
+  src/cao_file.cpp)
 target_include_directories(vsgrasp_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(vsgrasp_common SYSTEM PUBLIC ${VISP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(vsgrasp_common PUBLIC

@@ -54,15 +54,6 @@ LoopResult run_arm_loop(test::ServoWorld& w, const vpHomogeneousMatrix& oMh_star
   return r;
 }
 
-// A reachable grasp target: the true hand pose at arm joints q_star.
-vpHomogeneousMatrix target_offset_at(test::ServoWorld& w, const Eigen::VectorXd& q_star) {
-  const Eigen::VectorXd keep = w.arm;
-  w.arm = q_star;
-  const vpHomogeneousMatrix oMh = w.wMo.inverse() * w.wMh();
-  w.arm = keep;
-  return oMh;
-}
-
 }  // namespace
 
 TEST(ArmPbvs, ConvergesFrom20RandomStartsWithCalibrationOffsets) {
@@ -99,7 +90,9 @@ TEST(ArmPbvs, ConvergesFrom20RandomStartsWithCalibrationOffsets) {
       if (ratio < std::exp(-0.5 * ld) && ratio > std::exp(-2.0 * ld)) ++within;
     }
     EXPECT_LE(increases, static_cast<int>(r.norms.size() / 20)) << "trial " << trial;
-    if (checked > 0) EXPECT_GE(within, checked * 8 / 10) << "trial " << trial << ": " << within << "/" << checked;
+    if (checked > 0) {
+      EXPECT_GE(within, checked * 8 / 10) << "trial " << trial << ": " << within << "/" << checked;
+    }
     if (r.final_t < 0.001 && r.final_r < 0.0175) ++converged;
   }
   EXPECT_EQ(converged, 20);

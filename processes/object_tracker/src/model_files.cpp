@@ -7,114 +7,25 @@
 #include <vector>
 #include <visp3/core/vpThetaUVector.h>
 
+#include "vsgrasp/common/cao_file.hpp"
 #include "vsgrasp/common/config.hpp"
 
 namespace vsgrasp::object {
 
-namespace {
-
-// Tokens of a .cao file with their line numbers; '#' starts a comment.
-struct Tokens {
-  std::vector<std::pair<std::string, int>> t;
-  std::size_t i = 0;
-  std::string path;
-  [[noreturn]] void fail(const std::string& what) const {
-    const int line = i < t.size() ? t[i].second : (t.empty() ? 0 : t.back().second);
-    throw ModelFileError(path + ":" + std::to_string(line) + ": " + what);
-  }
-  const std::string& next(const char* what) {
-    if (i >= t.size()) fail(std::string("file ends where ") + what + " was expected");
-    return t[i++].first;
-  }
-  double number(const char* what) {
-    const std::string& s = next(what);
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(s, &used);
-      if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
-      return v;
-    } catch (const std::logic_error&) {
-      --i;
-      fail(std::string("expected ") + what + ", got '" + s + "'");
-    }
-  }
-  int count(const char* what) {
-    const double v = number(what);
-    if (v < 0 || v != std::floor(v) || v > 1e7) {
-      --i;
-      fail(std::string("expected ") + what + " (a count), got '" + t[i].first + "'");
-    }
-    return static_cast<int>(v);
-  }
-  int index(const char* what, int size) {
-    const int v = count(what);
-    if (v >= size) {
-      --i;
-      fail(std::string(what) + " " + std::to_string(v) + " out of range (0.." + std::to_string(size - 1) + ")");
-    }
-    return v;
-  }
-};
-
-}  // namespace
-
 CaoSummary check_cao(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ModelFileError(path + ": cannot open the CAD model");
-  Tokens tk;
-  tk.path = path;
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    std::istringstream is(line);
-    std::string w;
-    while (is >> w) tk.t.emplace_back(w, n);
-  }
-  if (tk.t.empty()) throw ModelFileError(path + ": empty CAD model");
-  if (tk.next("the version") != "V1") {
-    tk.i = 0;
-    tk.fail("expected 'V1' (ViSP .cao version) on the first line");
+  CaoFile f;
+  try {
+    f = read_cao_file(path, false);
+  } catch (const CaoFileError& e) {
+    throw ModelFileError(e.what());
   }
   CaoSummary s;
-  s.points = tk.count("the number of 3D points");
-  for (int k = 0; k < 3 * s.points; ++k) tk.number("a point coordinate");
-  s.lines = tk.count("the number of 3D lines");
-  for (int k = 0; k < s.lines; ++k) {
-    tk.index("a point index", s.points);
-    tk.index("a point index", s.points);
-  }
-  s.faces_from_lines = tk.count("the number of faces from lines");
-  for (int k = 0; k < s.faces_from_lines; ++k) {
-    const int m = tk.count("the number of lines of a face");
-    for (int j = 0; j < m; ++j) tk.index("a line index", s.lines);
-  }
-  s.faces_from_points = tk.count("the number of faces from points");
-  for (int k = 0; k < s.faces_from_points; ++k) {
-    const int m = tk.count("the number of points of a face");
-    if (m < 2) {
-      --tk.i;
-      tk.fail("a face needs at least 2 points");
-    }
-    for (int j = 0; j < m; ++j) tk.index("a point index", s.points);
-  }
-  if (tk.i < tk.t.size()) {
-    s.cylinders = tk.count("the number of cylinders");
-    for (int k = 0; k < s.cylinders; ++k) {
-      tk.index("a point index", s.points);
-      tk.index("a point index", s.points);
-      tk.number("a radius");
-    }
-  }
-  if (tk.i < tk.t.size()) {
-    s.circles = tk.count("the number of circles");
-    for (int k = 0; k < s.circles; ++k) {
-      tk.number("a radius");
-      for (int j = 0; j < 3; ++j) tk.index("a point index", s.points);
-    }
-  }
+  s.points = static_cast<int>(f.points.size());
+  s.lines = static_cast<int>(f.lines.size());
+  s.faces_from_lines = static_cast<int>(f.faces_from_lines.size());
+  s.faces_from_points = static_cast<int>(f.faces_from_points.size());
+  s.cylinders = static_cast<int>(f.cylinders.size());
+  s.circles = static_cast<int>(f.circles.size());
   if (s.lines + s.faces_from_points + s.cylinders + s.circles == 0) throw ModelFileError(path + ": the model has no edges to track");
   return s;
 }
