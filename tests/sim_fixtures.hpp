@@ -4,7 +4,9 @@
 
 #include "support/test_support.hpp"
 #include "vsgrasp/robot_model/inverse_kinematics.hpp"
+#include "vsgrasp/common/clock.hpp"
 #include "vsgrasp/sim/scenario.hpp"
+#include "vsgrasp/sim_control_t.hpp"
 
 namespace vsgrasp::test {
 
@@ -41,6 +43,38 @@ inline std::map<std::string, double> grasp_pose_over_box(const sim::Scenario& s,
   (void)names;
   (void)q0;
   return out;
+}
+
+// The default lab with the robot placed so that the box is 0.28 m ahead and
+// 0.22 m right of its torso, the hand z_above_top over the box's top (the
+// grasp posture of grasp_pose_over_box), the box turned to the hand's yaw.
+inline sim::Scenario hand_over_box(double z_above_top) {
+  sim::Scenario s;
+  s.robot_x = s.box_x - 0.28;
+  s.robot_y = s.box_y + 0.22;
+  double yaw = 0;
+  s.start_joints = grasp_pose_over_box(s, 0.28, -0.22, &yaw, z_above_top);
+  s.box_yaw = yaw;
+  return s;
+}
+
+// The hand held 6 cm above the box, the head turned to see both.
+inline sim::Scenario hand_over_box_in_view() {
+  sim::Scenario s = hand_over_box(0.06);
+  s.start_joints["HeadYaw"] = -0.55;
+  s.start_joints["HeadPitch"] = -0.2;
+  return s;
+}
+
+// SIM_CONTROL reset to exactly this scenario.
+inline sim_control_t reset_message(const sim::Scenario& s, int64_t seed) {
+  sim_control_t reset;
+  reset.utime = wall_utime();
+  reset.command = sim_control_t::COMMAND_RESET;
+  reset.seed = seed;
+  reset.scenario = sim::scenario_to_message(s);
+  reset.nsteps = 0;
+  return reset;
 }
 
 }  // namespace vsgrasp::test

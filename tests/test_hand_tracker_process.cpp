@@ -32,21 +32,7 @@ TEST(HandTrackerProcess, HandPoseFromSimulatedImagesMatchesTheTruth) {
   Subprocess tracker({binary_path("vsgrasp-hand-tracker"), "--lcm-url", url, "--sim-time"});
   std::this_thread::sleep_for(1500ms);
   // The hand held above the box, the head turned to it.
-  sim::Scenario s;
-  s.robot_x = s.box_x - 0.28;
-  s.robot_y = s.box_y + 0.22;
-  double yaw = 0;
-  s.start_joints = grasp_pose_over_box(s, 0.28, -0.22, &yaw, 0.06);
-  s.start_joints["HeadYaw"] = -0.55;
-  s.start_joints["HeadPitch"] = -0.2;
-  s.box_yaw = yaw;
-  sim_control_t reset;
-  reset.utime = wall_utime();
-  reset.command = sim_control_t::COMMAND_RESET;
-  reset.seed = 5;
-  reset.scenario = sim::scenario_to_message(s);
-  reset.nsteps = 0;
-  node.publish("SIM_CONTROL", reset);
+  node.publish("SIM_CONTROL", reset_message(hand_over_box_in_view(), 5));
   const int64_t end = wall_utime() + 30000000;
   while (sim.running() && wall_utime() < end) node.handle(0.02);
   ASSERT_EQ(sim.wait(10s), 0) << sim.output();

@@ -126,7 +126,9 @@ TEST(ServoStateMachine, StaleInputsHoldThenGiveUp) {
   while (f.sm->state() != S::STATE_HOLD && cycles_to_hold < 20) {
     const ServoCycle cy = f.cycle(false, true);
     ++cycles_to_hold;
-    if (cy.status.state == S::STATE_HOLD) EXPECT_TRUE(zero(cy.commands));
+    if (cy.status.state == S::STATE_HOLD) {
+      EXPECT_TRUE(zero(cy.commands));
+    }
   }
   EXPECT_LE(cycles_to_hold, 4);  // 0.2 s at 15 Hz: the first cycle past the bound
   EXPECT_NE(f.transitions.back().find("stale"), std::string::npos) << f.log();

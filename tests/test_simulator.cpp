@@ -162,19 +162,10 @@ TEST(Simulator, ReportedJointsMissTheTrueHandByCentimetres) {
 TEST(Simulator, GraspCriterionLiftedFiveCentimetresHeldTwoSeconds) {
   // The default lab: the robot placed so that the box is 0.28 m ahead and
   // 0.22 m to the right of its torso, the hand over the box.
-  Scenario s;
-  s.robot_x = s.box_x - 0.28;
-  s.robot_y = s.box_y + 0.22;
-  double yaw = 0;
-  s.start_joints = test::grasp_pose_over_box(s, 0.28, -0.22, &yaw, 0.0);
+  Scenario s = test::hand_over_box(0.0);
   s.start_joints["RHand"] = 1.0;
-  s.box_yaw = yaw;
   Simulator sim(options(false), {});
-  sim_control_t c;
-  c.command = sim_control_t::COMMAND_RESET;
-  c.seed = 3;
-  c.scenario = scenario_to_message(s);
-  ASSERT_TRUE(sim.on_control(c));
+  ASSERT_TRUE(sim.on_control(test::reset_message(s, 3)));
   hand_command_t close{};
   close.mode = hand_command_t::MODE_CLOSE;
   sim.on_hand_command(close);

@@ -600,21 +600,7 @@ TEST(ViewerProcess, OverlaysOnALogRecordedFromTheSimulatorAndTrackers) {
     Subprocess sim({binary_path("vsgrasp-sim"), "--lcm-url", url, "--models", source_path("models"), "--paused", "--duration", "4"});  // a reset jumps 1 s
     ASSERT_TRUE(sim.wait_for_output("realtime", 20s)) << sim.output();
     std::this_thread::sleep_for(300ms);
-    sim::Scenario s;
-    s.robot_x = s.box_x - 0.28;
-    s.robot_y = s.box_y + 0.22;
-    double yaw = 0;
-    s.start_joints = grasp_pose_over_box(s, 0.28, -0.22, &yaw, 0.06);
-    s.start_joints["HeadYaw"] = -0.55;
-    s.start_joints["HeadPitch"] = -0.2;
-    s.box_yaw = yaw;
-    sim_control_t reset;
-    reset.utime = wall_utime();
-    reset.command = sim_control_t::COMMAND_RESET;
-    reset.seed = 5;
-    reset.scenario = sim::scenario_to_message(s);
-    reset.nsteps = 0;
-    node.publish("SIM_CONTROL", reset);
+    node.publish("SIM_CONTROL", reset_message(hand_over_box_in_view(), 5));
     ASSERT_EQ(sim.wait(30s), 0) << sim.output();
     std::this_thread::sleep_for(800ms);  // the trackers' last poses
     hand.terminate();
