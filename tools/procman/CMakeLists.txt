@@ -12,6 +12,7 @@ vsgrasp_lcm_types(PACKAGE bot_procman FILES ${_pm_lcm_files} JAR_VAR BOT_PROCMAN
 
 # Plain logic, one concept per file; main.cpp only wires it to the command line.
 add_library(vsgrasp_procman
+  src/protocol.cpp
   src/config.cpp
   src/exec_split.cpp
   src/proc_stats.cpp

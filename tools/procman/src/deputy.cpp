@@ -1,6 +1,5 @@
 #include "vsgrasp/procman/deputy.hpp"
 
-#include <sys/time.h>
 #include <unistd.h>
 
 #include "vsgrasp/common/log.hpp"
@@ -8,12 +7,6 @@
 #include "vsgrasp/procman/protocol.hpp"
 
 namespace vsgrasp::procman {
-
-int64_t now_utime() {
-  timeval tv{};
-  gettimeofday(&tv, nullptr);
-  return static_cast<int64_t>(tv.tv_sec) * 1000000 + tv.tv_usec;
-}
 
 Deputy::Deputy(std::string name, DeputyOutputs out) : name_(std::move(name)), out_(std::move(out)) {
   start_utime_ = now_utime();
@@ -192,13 +185,7 @@ bot_procman::info2_t Deputy::make_info() const {
   m.cpu_load = load_;
   for (const auto& c : const_cast<ProcessTable&>(table_).commands()) {
     bot_procman::deputy_cmd2_t d;
-    d.cmd.exec_str = c.exec;
-    d.cmd.command_name = c.name;
-    d.cmd.group = c.group;
-    d.cmd.auto_respawn = c.auto_respawn ? 1 : 0;
-    d.cmd.stop_signal = static_cast<int8_t>(c.stop_signal);
-    d.cmd.stop_time_allowed = static_cast<float>(c.stop_time_allowed);
-    d.cmd.num_options = 0;
+    d.cmd = make_command2(c.exec, c.name, c.group, c.auto_respawn, c.stop_signal, c.stop_time_allowed);
     d.pid = c.pid;
     d.actual_runid = c.actual_runid;
     d.exit_code = c.exit_status;

@@ -236,13 +236,7 @@ std::vector<bot_procman::orders2_t> Sheriff::make_orders(int64_t now) const {
     for (const auto& [id, c] : d.commands) {
       if (c.scheduled_for_removal) continue;
       bot_procman::sheriff_cmd2_t s;
-      s.cmd.exec_str = c.exec;
-      s.cmd.command_name = c.id;
-      s.cmd.group = c.group;
-      s.cmd.auto_respawn = c.auto_respawn ? 1 : 0;
-      s.cmd.stop_signal = static_cast<int8_t>(c.stop_signal);
-      s.cmd.stop_time_allowed = static_cast<float>(c.stop_time_allowed);
-      s.cmd.num_options = 0;
+      s.cmd = make_command2(c.exec, c.id, c.group, c.auto_respawn, c.stop_signal, c.stop_time_allowed);
       s.desired_runid = c.desired_runid;
       s.force_quit = c.force_quit ? 1 : 0;
       s.sheriff_id = c.sheriff_id;

@@ -1,6 +1,9 @@
 #pragma once
 // libbot2 bot-procman protocol constants (messaging version 2).
 #include <cstdint>
+#include <string>
+
+#include "bot_procman/command2_t.hpp"
 
 namespace vsgrasp::procman {
 
@@ -19,5 +22,10 @@ constexpr int64_t kMaxOrdersAgeUs = 60000000;
 constexpr int64_t kMaxInfoAgeUs = 30000000;
 
 int64_t now_utime();
+
+// The command part of a sheriff's order (sheriff_cmd2_t) or a deputy's report
+// (deputy_cmd2_t): libbot2 sends no options.
+bot_procman::command2_t make_command2(const std::string& exec, const std::string& name, const std::string& group,
+                                      bool auto_respawn, int stop_signal, double stop_time_allowed);
 
 }  // namespace vsgrasp::procman
