@@ -15,6 +15,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "recorded_run.hpp"
 #include "sim_fixtures.hpp"
 #include "vsgrasp/common/clock.hpp"
 #include "vsgrasp/common/lcm_node.hpp"
@@ -88,25 +89,9 @@ TEST(Replay, TrackersOnALoggedSimulatedRunReproduceTheirPoses) {
   // 1. Record: the simulator (hand held over the box, head turned to it, as in
   // test_viewer and test_hand_tracker_process) and both trackers, every channel.
   {
-    const std::string url = private_lcm_url();
-    LcmNode node(url);
-    Subprocess logger({"/usr/bin/lcm-logger", "--lcm-url=" + with_receive_buffer(url, kReceiveBufferBytes), log});
-    Subprocess hand({binary_path("vsgrasp-hand-tracker"), "--lcm-url", url, "--sim-time"});
-    Subprocess object({binary_path("vsgrasp-object-tracker"), "--lcm-url", url, "--sim-time"});
-    ASSERT_TRUE(hand.wait_for_output("LCM ", 20s)) << hand.output();
-    ASSERT_TRUE(object.wait_for_output("LCM ", 20s)) << object.output();
-    Subprocess sim({binary_path("vsgrasp-sim"), "--lcm-url", url, "--models", source_path("models"), "--realtime", "--paused",
-                    "--duration", "6"});  // a reset jumps 1 s: about 5 s (75 frames) of images
-    ASSERT_TRUE(sim.wait_for_output("realtime", 20s)) << sim.output();
-    std::this_thread::sleep_for(300ms);
-    node.publish("SIM_CONTROL", reset_message(hand_over_box_in_view(), 5));
-    ASSERT_EQ(sim.wait(30s), 0) << sim.output();
-    std::this_thread::sleep_for(800ms);  // the trackers' last poses
-    hand.terminate();
-    object.terminate();
-    logger.signal(SIGINT);
-    EXPECT_EQ(logger.wait(10s), 0) << logger.output();
-    std::printf("record: %s\n", object.output().c_str());
+    std::string object_output;
+    ASSERT_NO_FATAL_FAILURE(record_hand_over_box_run(log, 6, &object_output));  // about 5 s (75 frames) of images
+    std::printf("record: %s\n", object_output.c_str());
   }
 
   // What the log holds: the images and the poses of the run.

@@ -19,6 +19,7 @@
 #include <visp3/core/vpQuaternionVector.h>
 #include <visp3/core/vpThetaUVector.h>
 
+#include "recorded_run.hpp"
 #include "sim_fixtures.hpp"
 #include "vsgrasp/common/camera_model.hpp"
 #include "vsgrasp/common/clock.hpp"
@@ -589,25 +590,7 @@ TEST(ViewerProcess, OverlaysOnALogRecordedFromTheSimulatorAndTrackers) {
   std::filesystem::create_directories(dir);
   const std::string log = dir + "/run.lcmlog";
   // 1. Record: the simulator (hand over the box, head turned to it) and both trackers.
-  {
-    const std::string url = private_lcm_url();
-    LcmNode node(url);
-    Subprocess logger({"/usr/bin/lcm-logger", "--lcm-url=" + with_receive_buffer(url, kReceiveBufferBytes), log});
-    Subprocess hand({binary_path("vsgrasp-hand-tracker"), "--lcm-url", url, "--sim-time"});
-    Subprocess object({binary_path("vsgrasp-object-tracker"), "--lcm-url", url, "--sim-time"});
-    ASSERT_TRUE(hand.wait_for_output("LCM ", 20s)) << hand.output();
-    ASSERT_TRUE(object.wait_for_output("LCM ", 20s)) << object.output();
-    Subprocess sim({binary_path("vsgrasp-sim"), "--lcm-url", url, "--models", source_path("models"), "--paused", "--duration", "4"});  // a reset jumps 1 s
-    ASSERT_TRUE(sim.wait_for_output("realtime", 20s)) << sim.output();
-    std::this_thread::sleep_for(300ms);
-    node.publish("SIM_CONTROL", reset_message(hand_over_box_in_view(), 5));
-    ASSERT_EQ(sim.wait(30s), 0) << sim.output();
-    std::this_thread::sleep_for(800ms);  // the trackers' last poses
-    hand.terminate();
-    object.terminate();
-    logger.signal(SIGINT);
-    EXPECT_EQ(logger.wait(10s), 0) << logger.output();
-  }
+  ASSERT_NO_FATAL_FAILURE(record_hand_over_box_run(log, 4));
   // What the log holds: images and poses by utime.
   std::map<int64_t, cv::Mat> images;
   std::map<int64_t, tracked_pose_t> objects, hands;
