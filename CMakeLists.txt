@@ -10,6 +10,25 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# Sanitized builds (clang): `./vsgrasp test --sanitize` configures build-sanitize/
+# with VSGRASP_SANITIZE=ON, `./vsgrasp bench fuzz` build-fuzz/ with VSGRASP_FUZZ=ON
+# (libFuzzer targets in fuzz/, the libraries they use instrumented for coverage).
+option(VSGRASP_SANITIZE "AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(VSGRASP_FUZZ "libFuzzer targets in fuzz/ (clang; implies the sanitizers)" OFF)
+set(VSGRASP_TEST_TIMEOUT_FACTOR 1 CACHE STRING "Multiplier of every ctest time-out (sanitized code is slower)")
+if(VSGRASP_SANITIZE OR VSGRASP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VSGRASP_SANITIZE / VSGRASP_FUZZ need clang (-DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  set(_vsgrasp_san -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  if(VSGRASP_FUZZ)
+    list(APPEND _vsgrasp_san -fsanitize=fuzzer-no-link)
+  endif()
+  # GCC takes narrowing in list-initialisation with a warning, clang refuses it.
+  add_compile_options(${_vsgrasp_san} -gline-tables-only -Wno-c++11-narrowing)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Binaries land in build/bin so that the entry script, procman.cfg and the
 # tests find every process in one place.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -35,3 +54,6 @@ add_subdirectory(sim)
 add_subdirectory(processes)
 add_subdirectory(tools)
 add_subdirectory(tests)
+if(VSGRASP_FUZZ)
+  add_subdirectory(fuzz)
+endif()

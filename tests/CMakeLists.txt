@@ -15,11 +15,18 @@ function(vsgrasp_add_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()
+  # VSGRASP_TEST_TIMEOUT_FACTOR (top CMakeLists.txt) stretches it for sanitized builds.
+  math(EXPR T_TIMEOUT "${T_TIMEOUT} * ${VSGRASP_TEST_TIMEOUT_FACTOR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT})
 endfunction()
 
 vsgrasp_add_test(test_lcmtypes SOURCES test_lcmtypes.cpp)
 vsgrasp_add_test(test_lcm_node SOURCES test_lcm_node.cpp)
+vsgrasp_add_test(test_checked_decode SOURCES test_checked_decode.cpp LIBS bot_procman_lcmtypes)
+vsgrasp_add_test(test_hostile_messages SOURCES test_hostile_messages.cpp
+  LIBS vsgrasp_hostile vsgrasp_servo vsgrasp_sim_physics TIMEOUT 300)
+add_dependencies(test_hostile_messages vsgrasp-hand-tracker vsgrasp-object-tracker vsgrasp-servo vsgrasp-sim
+  vsgrasp-procman)
 vsgrasp_add_test(test_image_convert SOURCES test_image_convert.cpp)
 vsgrasp_add_test(test_pose_camera SOURCES test_pose_camera.cpp)
 vsgrasp_add_test(test_config SOURCES test_config.cpp)
@@ -54,6 +61,7 @@ add_dependencies(test_sim_process vsgrasp-sim)
 vsgrasp_add_test(test_camera_process SOURCES test_camera_process.cpp LIBS vsgrasp_camera)
 add_dependencies(test_camera_process vsgrasp-camera)
 vsgrasp_add_test(test_hand_tracker SOURCES test_hand_tracker.cpp LIBS vsgrasp_hand_tracker vsgrasp_sim_render)
+vsgrasp_add_test(test_plate_ambiguity SOURCES test_plate_ambiguity.cpp LIBS vsgrasp_hand_tracker vsgrasp_plate_renderer TIMEOUT 300)
 vsgrasp_add_test(test_hand_tracker_process SOURCES test_hand_tracker_process.cpp LIBS vsgrasp_sim_physics TIMEOUT 300)
 add_dependencies(test_hand_tracker_process vsgrasp-sim vsgrasp-hand-tracker)
 vsgrasp_add_test(test_object_tracker SOURCES test_object_tracker.cpp LIBS vsgrasp_object_tracker TIMEOUT 300)
@@ -70,7 +78,29 @@ vsgrasp_add_test(test_servo_control SOURCES test_servo_control.cpp LIBS vsgrasp_
 vsgrasp_add_test(test_servo_state_machine SOURCES test_servo_state_machine.cpp LIBS vsgrasp_servo vsgrasp_sim_physics)
 vsgrasp_add_test(test_trials SOURCES test_trials.cpp LIBS vsgrasp_trials TIMEOUT 180)
 add_dependencies(test_trials vsgrasp-trials)
+vsgrasp_add_test(test_lcm_relay SOURCES test_lcm_relay.cpp LIBS vsgrasp_lcm_relay TIMEOUT 120)
+add_dependencies(test_lcm_relay vsgrasp-lcm-relay)
+vsgrasp_add_test(test_fault_measures SOURCES test_fault_measures.cpp LIBS vsgrasp_trials vsgrasp_sim_app TIMEOUT 240)
+add_dependencies(test_fault_measures vsgrasp-trials vsgrasp-network-faults vsgrasp-lcm-relay vsgrasp-sim vsgrasp-servo vsgrasp-hand-tracker
+                 vsgrasp-object-tracker)
 vsgrasp_add_test(test_replay SOURCES test_replay.cpp LIBS vsgrasp_sim_physics TIMEOUT 240)
 add_dependencies(test_replay vsgrasp-sim vsgrasp-hand-tracker vsgrasp-object-tracker)
 vsgrasp_add_test(test_servo_process SOURCES test_servo_process.cpp LIBS vsgrasp_servo vsgrasp_sim_physics)
 add_dependencies(test_servo_process vsgrasp-servo)
+
+# The fuzz targets' input contracts (fuzz/checks), replayed on the seed corpus
+# and on every input that once broke one (data/fuzz_regressions/<surface>/).
+add_subdirectory(${CMAKE_SOURCE_DIR}/fuzz/checks ${CMAKE_BINARY_DIR}/fuzz_checks)
+vsgrasp_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS vsgrasp_fuzz_checks)
+target_compile_definitions(test_fuzz_regressions PRIVATE
+  VSGRASP_FUZZ_CORPUS_DIR="${CMAKE_SOURCE_DIR}/fuzz/corpus"
+  VSGRASP_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/fuzz_regressions")
+vsgrasp_add_test(test_input_time SOURCES test_input_time.cpp LIBS vsgrasp_servo vsgrasp_sim_physics)
+add_dependencies(test_input_time vsgrasp-servo vsgrasp-hand-tracker)
+# Two hosts: two network namespaces joined by a veth (skips where they cannot be made).
+vsgrasp_add_test(test_two_hosts SOURCES test_two_hosts.cpp LIBS vsgrasp_netns_pair TIMEOUT 600)
+add_dependencies(test_two_hosts vsgrasp-test-lcm-peer vsgrasp-procman vsgrasp-sim vsgrasp-hand-tracker
+  vsgrasp-object-tracker vsgrasp-servo vsgrasp-grasp)
+# Process faults: the watchdog in robot time, kill -9 of the servo mid-grasp under procman.
+vsgrasp_add_test(test_process_faults SOURCES test_process_faults.cpp LIBS vsgrasp_fault_campaign vsgrasp_trials TIMEOUT 600)
+add_dependencies(test_process_faults vsgrasp-fault-campaign)

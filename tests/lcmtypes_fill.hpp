@@ -5,6 +5,7 @@
 
 #include "vsgrasp/base_command_t.hpp"
 #include "vsgrasp/camera_info_t.hpp"
+#include "vsgrasp/camera_status_t.hpp"
 #include "vsgrasp/hand_command_t.hpp"
 #include "vsgrasp/image_t.hpp"
 #include "vsgrasp/joint_command_t.hpp"
@@ -70,6 +71,19 @@ inline camera_info_t camera_info() {
   m.distortion = {0.102, -0.274, -0.0007, 0.0012, 0};
   m.ndistortion = 5;
   m.frame_id = "CameraBottom_optical_frame";
+  return m;
+}
+
+inline camera_status_t camera_status() {
+  camera_status_t m;
+  m.utime = 88;
+  m.state = camera_status_t::STATE_RECONNECTING;
+  m.source = "/dev/video0";
+  m.message = "device gone, retrying in 1 s";
+  m.frames = 1234;
+  m.decode_errors = 2;
+  m.reconnects = 1;
+  m.fps = 14.9;
   return m;
 }
 
@@ -155,6 +169,7 @@ inline servo_status_t servo_status() {
   servo_status_t m;
   m.utime = 2000;
   m.source_utime = 1990;
+  m.boot_utime = 1700000000000000;
   m.iteration = 321;
   m.state = servo_status_t::STATE_ARM_SERVO;
   m.state_name = "ARM_SERVO";
@@ -272,6 +287,8 @@ inline sim_status_t sim_status() {
   m.rejected_commands = 1;
   m.watchdog_stops = 3;
   m.lockstep_timeouts = 0;
+  m.stale_commands = 0;
+  m.late_commands = 2;
   m.message = "box held";
   return m;
 }

@@ -126,7 +126,7 @@ struct ServoWorld {
 
   // Feeds the world's measurements and runs one servo cycle.
   servo::ServoCycle cycle(servo::ServoStateMachine& sm, bool feed_object = true, bool feed_hand = true) {
-    sm.on_robot_state(state());
+    sm.on_robot_state(state(), utime);
     if (feed_object) sm.on_object_pose(object_pose(), utime);
     if (feed_hand) sm.on_hand_pose(hand_pose(), utime);
     servo::ServoCycle cy = sm.step(utime, utime);

@@ -70,9 +70,73 @@ TEST(LcmNode, RejectsTruncatedOtherTypeAndOversizedBuffers) {
   const ChannelStats s = node.stats("CAMERA_BOTTOM");
   EXPECT_EQ(got, 1);
   EXPECT_EQ(s.delivered, 1u);
-  EXPECT_EQ(s.decode_errors, 3u);
-  EXPECT_EQ(s.size_errors, 1u);
+  EXPECT_EQ(s.truncated, 2u);       // 7 bytes short, and shorter than a fingerprint
+  EXPECT_EQ(s.wrong_type, 1u);      // a tracked_pose_t
+  EXPECT_EQ(s.trailing_bytes, 1u);  // one byte more
+  EXPECT_EQ(s.decode_rejected(), 4u);
   EXPECT_EQ(node.total_rejected(), 4u);
+}
+
+// Issue 11: one 40-byte image_t whose size is -5 killed both trackers
+// (std::length_error out of lcm-gen's decode, outside any try).
+TEST(LcmNode, FortyByteImageWithNegativeSizeIsCountedNotFatal) {
+  LcmNode node(test::private_lcm_url());
+  int got = 0;
+  node.subscribe<image_t>("CAMERA_BOTTOM", [&](const image_t&, const MessageInfo&) { ++got; });
+  image_t empty{};
+  empty.pixelformat = image_t::PIXEL_FORMAT_GRAY;
+  auto bad = encode(empty);
+  ASSERT_EQ(bad.size(), 40u);
+  bad[32] = bad[33] = bad[34] = 0xFF, bad[35] = 0xFB;  // size = -5
+  node.publish_raw("CAMERA_BOTTOM", bad.data(), bad.size());
+  ASSERT_TRUE(node.publish("CAMERA_BOTTOM", fill::image()));
+  ASSERT_TRUE(pump(node, [&] { return node.stats("CAMERA_BOTTOM").received == 2; }));
+  const ChannelStats s = node.stats("CAMERA_BOTTOM");
+  EXPECT_EQ(s.bad_count, 1u);
+  EXPECT_EQ(s.delivered, 1u);
+  EXPECT_EQ(got, 1);
+  EXPECT_NE(s.last_refusal.find("image_t.size = -5 is negative"), std::string::npos) << s.last_refusal;
+}
+
+TEST(LcmNode, RefusalsAreCountedByKindAndSummarised) {
+  LcmNode node(test::private_lcm_url());
+  int got = 0;
+  node.subscribe<joint_state_t>("ROBOT_STATE", [&](const joint_state_t&, const MessageInfo&) { ++got; });
+  auto good = encode(fill::joint_state());
+  auto huge = good;
+  huge[16] = 0x7F, huge[17] = huge[18] = huge[19] = 0xFF;  // num_joints = 2^31 - 1
+  auto no_nul = good;
+  no_nul[16 + 4 + 4 + 14] = 'x';  // the NUL of name[0] ("RShoulderPitch")
+  std::vector<uint8_t> too_large(100u << 10, 0);  // over joint_state_t's 64 KiB cap
+  node.publish_raw("ROBOT_STATE", huge.data(), huge.size());
+  node.publish_raw("ROBOT_STATE", no_nul.data(), no_nul.size());
+  node.publish_raw("ROBOT_STATE", too_large.data(), too_large.size());
+  node.publish_raw("ROBOT_STATE", good.data(), good.size());
+  ASSERT_TRUE(pump(node, [&] { return got == 1; }));
+  const ChannelStats s = node.stats("ROBOT_STATE");
+  EXPECT_EQ(s.bad_count, 1u);
+  EXPECT_EQ(s.invalid, 1u);
+  EXPECT_EQ(s.too_large, 1u);
+  EXPECT_EQ(s.delivered, 1u);
+  EXPECT_EQ(s.rejected(), 3u);
+  const auto lines = node.input_summary();
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0],
+            "LCM input ROBOT_STATE: 4 received, 1 delivered, 3 rejected (too_large 1, bad_count 1, truncated 0, "
+            "wrong_type 0, trailing_bytes 0, invalid 1, handler 0)");
+}
+
+TEST(LcmNode, AHandlerThrowingAnythingIsCounted) {
+  LcmNode node(test::private_lcm_url());
+  int calls = 0;
+  node.subscribe<base_command_t>("BASE_COMMAND", [&](const base_command_t&, const MessageInfo&) {
+    if (++calls == 1) throw 42;
+  });
+  node.publish("BASE_COMMAND", fill::base_command());
+  node.publish("BASE_COMMAND", fill::base_command());
+  ASSERT_TRUE(pump(node, [&] { return calls == 2; }));
+  EXPECT_EQ(node.stats("BASE_COMMAND").handler_errors, 1u);
+  EXPECT_EQ(node.stats("BASE_COMMAND").delivered, 1u);
 }
 
 TEST(LcmNode, ThrowingHandlerIsCountedNotFatal) {

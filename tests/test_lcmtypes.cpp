@@ -111,6 +111,7 @@ TEST(LcmTypes, ServoMessagesRoundTrip) {
   const servo_status_t s = round_trip(fill::servo_status());
   EXPECT_EQ(s.state, servo_status_t::STATE_ARM_SERVO);
   EXPECT_EQ(s.state_name, "ARM_SERVO");
+  EXPECT_EQ(s.boot_utime, 1700000000000000);
   EXPECT_DOUBLE_EQ(s.error[5], 0.06);
   ASSERT_EQ(s.ncommand, 5);
   EXPECT_EQ(s.command_name[0], "RShoulderPitch");

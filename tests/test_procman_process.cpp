@@ -2,13 +2,17 @@
 // whole-tree kill, CPU and memory from /proc.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "vsgrasp/procman/process_table.hpp"
 #include "vsgrasp/procman/proc_stats.hpp"
+#include "vsgrasp/procman/process_identity.hpp"
 
 using namespace vsgrasp::procman;
 
@@ -34,6 +38,40 @@ bool poll_until(ProcessTable& t, double seconds, Pred pred) {
 }
 
 bool alive(pid_t pid) { return kill(pid, 0) == 0 || errno == EPERM; }
+
+// No process under that pid, or only its zombie.
+bool dead(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string all;
+  if (!std::getline(in, all)) return true;
+  const auto close = all.rfind(')');
+  return close == std::string::npos || (close + 2 < all.size() && all[close + 2] == 'Z');
+}
+
+// A `sleep 60` in a session of its own whose parent has exited (re-parented
+// to init or to a subreaper): an unrelated process for the table.
+pid_t start_orphan_sleeper() {
+  int p[2];
+  if (pipe(p) != 0) return -1;
+  const pid_t a = fork();
+  if (a == 0) {
+    const pid_t u = fork();
+    if (u == 0) {
+      setsid();
+      execlp("sleep", "sleep", "60", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    if (write(p[1], &u, sizeof u) != sizeof u) _exit(1);
+    _exit(0);
+  }
+  close(p[1]);
+  pid_t u = -1;
+  if (read(p[0], &u, sizeof u) != sizeof u) u = -1;
+  close(p[0]);
+  int st = 0;
+  waitpid(a, &st, 0);
+  return u;
+}
 
 std::string tmp_path(const std::string& name) {
   return "/tmp/vsgrasp_procman_" + std::to_string(getpid()) + "_" + name;
@@ -185,4 +223,139 @@ TEST(ProcmanProcess, ReportsCpuAndMemory) {
   const auto h = read_host_stats();
   ASSERT_TRUE(h.has_value());
   EXPECT_GT(h->mem_total, 0);
+}
+
+namespace {
+// A command whose grandchild escapes into a session of its own and outlives
+// its parent (a subshell that exits once the file GO exists); the grandchild's
+// pid is written to PID.
+std::string escaping_grandchild_command(const std::string& pid_file, const std::string& go_file) {
+  return "sh -c '( setsid sleep 60 & echo $! > " + pid_file + "; while [ ! -e " + go_file +
+         " ]; do sleep 0.02; done ); sleep 60'";
+}
+
+bool recorded(const ManagedCommand& c, pid_t pid) {
+  for (const auto& d : c.descendants_to_kill)
+    if (d.pid == pid) return true;
+  return false;
+}
+}  // namespace
+
+TEST(ProcmanProcess, StopKillsAnEscapedGrandchildButNotAPidThatNowNamesAnotherProcess) {
+  ProcessTable t;
+  const std::string pid_file = tmp_path("gc"), go = tmp_path("go");
+  std::remove(go.c_str());
+  auto& c = t.add(spec(escaping_grandchild_command(pid_file, go)));
+  c.stop_signal = SIGTERM;
+  c.stop_time_allowed = 1.0;
+  ASSERT_TRUE(t.start(c, 1));
+  pid_t grandchild = 0;
+  ASSERT_TRUE(poll_until(t, 10, [&] {
+    std::ifstream in(pid_file);
+    return (in >> grandchild) && grandchild > 0;
+  }));
+  // seen while its parent lives: recorded with its start time
+  ASSERT_TRUE(poll_until(t, 10, [&] {
+    t.update_usage();
+    return recorded(c, grandchild);
+  }));
+  const ProcessIdentity escaped = identify(grandchild);
+  ASSERT_NE(escaped.pid, 0);
+  EXPECT_NE(getsid(grandchild), c.pid) << "in a session of its own";
+  { std::ofstream(go) << "go"; }  // its parent exits; it is re-parented
+  ASSERT_TRUE(poll_until(t, 10, [&] {
+    const auto s = read_proc_stats(grandchild);
+    return s && s->ppid != c.pid && descendants_of(ProcessIdentity{c.pid, c.start_time}).size() == 1;
+  }));
+
+  // A pid the table recorded that now names an unrelated process, as after
+  // the recorded one died and the kernel gave its pid to a new process: the
+  // record keeps the old start time, the new process has its own.
+  const pid_t unrelated = start_orphan_sleeper();
+  ASSERT_GT(unrelated, 0);
+  ASSERT_TRUE(poll_until(t, 5, [&] { return identify(unrelated).pid == unrelated; }));
+  ASSERT_NE(identify(unrelated).start_time + 1, 0u);
+  c.descendants_to_kill.push_back(ProcessIdentity{unrelated, identify(unrelated).start_time + 1});
+
+  t.stop(c);
+  ASSERT_TRUE(poll_until(t, 10, [&] { return !c.running(); }));
+  EXPECT_TRUE(poll_until(t, 5, [&] { return dead(grandchild); })) << "the escaped grandchild is killed";
+  poll_until(t, 0.3, [] { return false; });
+  EXPECT_FALSE(dead(unrelated)) << "the unrelated process is untouched";
+  EXPECT_GE(c.reused_pids, 1);
+  kill(unrelated, SIGKILL);
+  std::remove(pid_file.c_str());
+  std::remove(go.c_str());
+}
+
+// The same with a real reuse of the pid: the test is the grandchild's
+// subreaper, reaps it, and has the kernel give its pid to a new process
+// (/proc/sys/kernel/ns_last_pid, root only).
+TEST(ProcmanProcess, StopDoesNotSignalAProcessThatReusedARecordedPid) {
+  if (access("/proc/sys/kernel/ns_last_pid", W_OK) != 0) GTEST_SKIP() << "ns_last_pid not writable (not root)";
+  ASSERT_EQ(prctl(PR_SET_CHILD_SUBREAPER, 1), 0);
+  struct Restore {
+    ~Restore() { prctl(PR_SET_CHILD_SUBREAPER, 0); }
+  } restore;
+  ProcessTable t;
+  const std::string pid_file = tmp_path("gc2"), go = tmp_path("go2");
+  std::remove(go.c_str());
+  auto& c = t.add(spec(escaping_grandchild_command(pid_file, go)));
+  c.stop_signal = SIGTERM;
+  c.stop_time_allowed = 1.0;
+  ASSERT_TRUE(t.start(c, 1));
+  pid_t grandchild = 0;
+  ASSERT_TRUE(poll_until(t, 10, [&] {
+    std::ifstream in(pid_file);
+    return (in >> grandchild) && grandchild > 0;
+  }));
+  ASSERT_TRUE(poll_until(t, 10, [&] {
+    t.update_usage();
+    return recorded(c, grandchild);
+  }));
+  { std::ofstream(go) << "go"; }
+  ASSERT_TRUE(poll_until(t, 10, [&] {
+    const auto s = read_proc_stats(grandchild);
+    return s && s->ppid == getpid();
+  })) << "re-parented to the test (subreaper)";
+  kill(grandchild, SIGKILL);
+  int st = 0;
+  ASSERT_EQ(waitpid(grandchild, &st, 0), grandchild);  // its pid is free now
+
+  pid_t reused = -1;
+  for (int attempt = 0; attempt < 200 && reused < 0; ++attempt) {
+    { std::ofstream("/proc/sys/kernel/ns_last_pid") << (grandchild - 1); }
+    int p[2];
+    ASSERT_EQ(pipe(p), 0);
+    const pid_t u = fork();
+    if (u == 0) {
+      close(p[0]);
+      if (getpid() != grandchild) _exit(0);
+      setsid();
+      close(p[1]);  // tells the test it is running
+      execlp("sleep", "sleep", "60", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(p[1]);
+    char b;
+    if (read(p[0], &b, 1) < 0) { /* EOF either way */ }
+    close(p[0]);
+    if (u == grandchild) reused = u;
+    else waitpid(u, &st, 0);
+  }
+  if (reused < 0) GTEST_SKIP() << "the kernel did not hand out pid " << grandchild << " again (a busy machine)";
+
+  t.stop(c);
+  ASSERT_TRUE(poll_until(t, 10, [&] { return !c.running(); }));
+  poll_until(t, 0.3, [] { return false; });
+  EXPECT_FALSE(dead(reused)) << "pid " << reused << " names another process now: untouched";
+  EXPECT_EQ(waitpid(reused, &st, WNOHANG), 0);
+  EXPECT_GE(c.reused_pids, 1);
+  kill(reused, SIGKILL);
+  waitpid(reused, &st, 0);
+  // the subshell (re-parented to us when the leader died) is ours to reap
+  while (waitpid(-1, &st, WNOHANG) > 0) {
+  }
+  std::remove(pid_file.c_str());
+  std::remove(go.c_str());
 }

@@ -103,7 +103,7 @@ TEST(ServoStateMachine, LostObjectHoldsWithinOneCycleAndResumes) {
   lost.status = tracked_pose_t::STATUS_LOST;
   lost.reason = "test: lighting";
   lost.pose = identity_pose();
-  f.sm->on_robot_state(f.world.state());
+  f.sm->on_robot_state(f.world.state(), f.world.utime);
   ASSERT_EQ(f.sm->on_object_pose(lost, f.world.utime), "");
   ServoCycle cy = f.sm->step(f.world.utime, f.world.utime);
   f.world.apply(cy.commands);
@@ -152,7 +152,7 @@ TEST(ServoStateMachine, LostHandInArmServoHoldsAndResumes) {
   tracked_pose_t lost = f.world.hand_pose();
   lost.status = tracked_pose_t::STATUS_LOST;
   lost.pose = identity_pose();
-  f.sm->on_robot_state(f.world.state());
+  f.sm->on_robot_state(f.world.state(), f.world.utime);
   f.sm->on_object_pose(f.world.object_pose(), f.world.utime);
   f.sm->on_hand_pose(lost, f.world.utime);
   ServoCycle cy = f.sm->step(f.world.utime, f.world.utime);
@@ -220,13 +220,13 @@ TEST(ServoStateMachine, RefusesMalformedAndContradictoryInputs) {
   EXPECT_NE(f.sm->on_object_pose(p, f.world.utime), "");
   joint_state_t s = f.world.state();
   s.name[0] = "LeftToe";
-  EXPECT_NE(f.sm->on_robot_state(s), "");
+  EXPECT_NE(f.sm->on_robot_state(s, f.world.utime), "");
   s = f.world.state();
   s.position[2] = INFINITY;
-  EXPECT_NE(f.sm->on_robot_state(s), "");
+  EXPECT_NE(f.sm->on_robot_state(s, f.world.utime), "");
   s = f.world.state();
   s.num_joints += 1;
-  EXPECT_NE(f.sm->on_robot_state(s), "");
+  EXPECT_NE(f.sm->on_robot_state(s, f.world.utime), "");
   EXPECT_EQ(f.sm->refusals().object, 4u);
   EXPECT_EQ(f.sm->refusals().robot, 3u);
   servo_control_t c{};
@@ -248,7 +248,7 @@ TEST(ServoStateMachine, RefusesMalformedAndContradictoryInputs) {
   f.cycle();
   const tracked_pose_t old_hand = f.world.hand_pose();
   for (int i = 0; i < 2; ++i) f.world.apply(ServoCommands{});  // 2 frames = 133 ms later
-  f.sm->on_robot_state(f.world.state());
+  f.sm->on_robot_state(f.world.state(), f.world.utime);
   f.sm->on_object_pose(f.world.object_pose(), f.world.utime);
   f.sm->on_hand_pose(old_hand, f.world.utime);
   const ServoCycle cy = f.sm->step(f.world.utime, f.world.utime);
@@ -262,13 +262,14 @@ TEST(ServoStateMachine, RefusesMalformedAndContradictoryInputs) {
 TEST(ServoStateMachine, TeachSavesTheGraspOffsetAndItLoadsBack) {
   test::ServoWorld w;
   const GraspOffset expected = test::taught_offset_in(w);
-  ServoStateMachine sm(test::pepper_model(), ServoConfig{}, std::nullopt);
   char dir[] = "/tmp/vsgrasp-teach-XXXXXX";
   ASSERT_NE(mkdtemp(dir), nullptr);
   const std::string file = std::string(dir) + "/grasp_offset.yaml";
+  ServoConfig config;
+  config.grasp_offset_file = file;  // a teach writes here ("" teach_file) or beside it
+  ServoStateMachine sm(test::pepper_model(), config, std::nullopt);
   servo_control_t c{};
   c.command = servo_control_t::COMMAND_TEACH;
-  c.teach_file = file;
   ASSERT_EQ(sm.on_control(c, w.utime), "");
   w.cycle(sm);
   ASSERT_TRUE(sm.grasp_offset().has_value()) << sm.teach_result();

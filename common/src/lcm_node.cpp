@@ -28,7 +28,12 @@ LcmNode::LcmNode(const std::string& url) : url_(url.empty() ? default_lcm_url() 
   if (!lcm_->good()) throw LcmError("cannot open LCM URL '" + url_ + "'");
 }
 
-LcmNode::~LcmNode() = default;
+LcmNode::~LcmNode() {
+  try {
+    for (const std::string& line : input_summary()) log_info(line);
+  } catch (...) {
+  }
+}
 
 std::unique_ptr<LcmNode> open_lcm_node(const std::string& url) {
   try {
@@ -50,38 +55,58 @@ bool LcmNode::publish_failed(const std::string& channel, const char* why) {
   return false;
 }
 
-void LcmNode::note_rejection(const std::string& channel, const char* what, const std::string& detail) {
-  const ChannelStats& s = stats_[channel];
+void LcmNode::note_rejection(const std::string& channel, ChannelStats& s, const char* what,
+                             const std::string& detail) {
+  s.last_refusal = detail;
   const uint64_t n = s.rejected();
-  // The first few rejections are all logged, then one in a hundred.
+  // The first few rejections of a channel are all logged, then one in a hundred;
+  // the destructor logs the totals by kind.
   if (n <= 5 || n % 100 == 0)
     log_warn("rejected message on ", channel, ": ", what, detail.empty() ? "" : " (", detail,
              detail.empty() ? "" : ")", "; ", n, " rejected so far");
 }
 
+namespace {
+uint64_t* counter_for(ChannelStats& s, DecodeOutcome::Kind kind) {
+  switch (kind) {
+    case DecodeOutcome::TooLarge: return &s.too_large;
+    case DecodeOutcome::BadCount: return &s.bad_count;
+    case DecodeOutcome::Truncated: return &s.truncated;
+    case DecodeOutcome::WrongType: return &s.wrong_type;
+    case DecodeOutcome::TrailingBytes: return &s.trailing_bytes;
+    case DecodeOutcome::Ok:
+    case DecodeOutcome::Invalid: break;
+  }
+  return &s.invalid;
+}
+}  // namespace
+
 void LcmNode::SubscriptionBase::on_buffer(const lcm::ReceiveBuffer* rbuf, const std::string& ch) {
-  ChannelStats& s = node->stats_[ch];
-  ++s.received;
-  const int used = decode(rbuf->data, rbuf->data_size);
-  if (used < 0) {
-    ++s.decode_errors;
-    node->note_rejection(ch, "cannot decode", std::to_string(rbuf->data_size) +
-                                                  " bytes: truncated, corrupt or another type");
-    return;
-  }
-  if (static_cast<uint32_t>(used) != rbuf->data_size) {
-    ++s.size_errors;
-    node->note_rejection(ch, "wrong size", std::to_string(rbuf->data_size) + " bytes, message is " +
-                                               std::to_string(used));
-    return;
-  }
-  MessageInfo info{ch, rbuf->recv_utime, rbuf->data_size};
+  // Called from LCM's C dispatch: no exception may leave this function.
   try {
-    deliver(info);
-    ++s.delivered;
-  } catch (const std::exception& e) {
-    ++s.handler_errors;
-    node->note_rejection(ch, "handler failed", e.what());
+    ChannelStats& s = node->stats_[ch];
+    ++s.received;
+    const std::size_t size = rbuf->data_size;
+    DecodeOutcome outcome = decode(rbuf->data, size);
+    if (!outcome.ok()) {
+      ++*counter_for(s, outcome.kind);
+      node->note_rejection(ch, s, decode_kind_name(outcome.kind),
+                           std::to_string(size) + " bytes: " + outcome.why);
+      return;
+    }
+    MessageInfo info{ch, rbuf->recv_utime, size};
+    try {
+      deliver(info);
+      ++s.delivered;
+    } catch (const std::exception& e) {
+      ++s.handler_errors;
+      node->note_rejection(ch, s, "handler failed", e.what());
+    } catch (...) {
+      ++s.handler_errors;
+      node->note_rejection(ch, s, "handler failed", "unknown exception");
+    }
+  } catch (...) {
+    // Out of memory while counting or logging: nothing more can be done here.
   }
 }
 
@@ -110,6 +135,20 @@ void LcmNode::spin(double tick_s, const std::function<void()>& on_tick) {
 ChannelStats LcmNode::stats(const std::string& channel) const {
   auto it = stats_.find(channel);
   return it == stats_.end() ? ChannelStats{} : it->second;
+}
+
+std::vector<std::string> LcmNode::input_summary() const {
+  std::vector<std::string> lines;
+  for (const auto& [channel, s] : stats_) {
+    if (s.rejected() == 0) continue;
+    lines.push_back("LCM input " + channel + ": " + std::to_string(s.received) + " received, " +
+                    std::to_string(s.delivered) + " delivered, " + std::to_string(s.rejected()) + " rejected (" +
+                    "too_large " + std::to_string(s.too_large) + ", bad_count " + std::to_string(s.bad_count) +
+                    ", truncated " + std::to_string(s.truncated) + ", wrong_type " + std::to_string(s.wrong_type) +
+                    ", trailing_bytes " + std::to_string(s.trailing_bytes) + ", invalid " +
+                    std::to_string(s.invalid) + ", handler " + std::to_string(s.handler_errors) + ")");
+  }
+  return lines;
 }
 
 uint64_t LcmNode::total_rejected() const {

@@ -21,8 +21,16 @@ NewestImageStats run_newest_image_loop(LcmNode& node, const std::string& image_c
   image_t latest;
   int64_t latest_recv = 0;
   uint64_t refused = 0;
+  auto time_ok = [&](int64_t utime, const std::string& channel) {
+    const Clock::Verdict v = clock.observe(utime);
+    if (usable(v)) return true;
+    const uint64_t bad_time = ++stats.refused_time;
+    if (bad_time <= 5 || bad_time % 100 == 0)
+      log_warn("ignoring ", channel, " with utime ", utime, " (", verdict_name(v), "); ", bad_time, " so far");
+    return false;
+  };
   node.subscribe<camera_info_t>(image_channel + "_INFO", [&](const camera_info_t& info, const MessageInfo&) {
-    clock.observe(info.utime);
+    if (!time_ok(info.utime, image_channel + "_INFO")) return;
     if (have_camera && same_calibration(current, info)) return;
     try {
       on_camera(info);
@@ -34,7 +42,7 @@ NewestImageStats run_newest_image_loop(LcmNode& node, const std::string& image_c
     }
   });
   node.subscribe<image_t>(image_channel, [&](const image_t& img, const MessageInfo& info) {
-    clock.observe(img.utime);
+    if (!time_ok(img.utime, image_channel)) return;
     if (have_image) ++stats.skipped;
     latest = img;
     latest_recv = info.recv_utime;

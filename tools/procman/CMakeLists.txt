@@ -16,6 +16,7 @@ add_library(vsgrasp_procman
   src/config.cpp
   src/exec_split.cpp
   src/proc_stats.cpp
+  src/process_identity.cpp
   src/process_table.cpp
   src/deputy.cpp
   src/sheriff.cpp

@@ -18,6 +18,7 @@
 #include "vsgrasp/common/log.hpp"
 #include "vsgrasp/common/shutdown.hpp"
 #include "vsgrasp/robot_model/inverse_kinematics.hpp"
+#include "vsgrasp/servo/grasp_offset.hpp"
 #include "vsgrasp/servo/nominal_kinematics.hpp"
 #include "vsgrasp/servo_control_t.hpp"
 #include "vsgrasp/servo_status_t.hpp"
@@ -32,10 +33,12 @@ int main(int argc, char** argv) {
   CLI::App app{"vsgrasp-teach-grasp: teach the grasp (oMh*, cMdBox) in the simulator"};
   CommonOptions common;
   add_common_options(app, common);
-  std::string out = std::string(VSGRASP_MODELS_DIR) + "/grasp_offset.yaml";
+  std::string out = "grasp_offset.yaml";
   std::string model_path = std::string(VSGRASP_MODELS_DIR) + "/pepper.urdf";
   double ahead = 0.26, right = 0.20, head_yaw = NAN, head_pitch = NAN, aim_below = 0.02, timeout = 120;
-  app.add_option("--out", out, "file the servo writes")->capture_default_str();
+  app.add_option("--out", out,
+                 "file name the servo writes, beside its own --grasp-offset file (a bare name: the servo refuses paths)")
+      ->capture_default_str();
   app.add_option("--model", model_path, "nominal robot model")->capture_default_str();
   app.add_option("--box-ahead", ahead, "box centre ahead of the torso (m)")->capture_default_str();
   app.add_option("--box-right", right, "box centre right of the torso (m)")->capture_default_str();
@@ -45,6 +48,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--timeout", timeout, "wall seconds to wait for the trackers and the servo")->capture_default_str();
   if (int rc = parse_command_line(app, argc, argv, common, "vsgrasp-teach-grasp"); rc >= 0) return rc;
+  if (const std::string why = teach_file_problem(out); !why.empty()) {
+    log_error("--out: ", why, " (the servo writes only beside its own grasp-offset file)");
+    return 2;
+  }
 
   std::shared_ptr<const RobotModel> model;
   try {
@@ -147,7 +154,7 @@ int main(int argc, char** argv) {
   }
   servo_control_t teach{};
   teach.command = servo_control_t::COMMAND_TEACH;
-  teach.teach_file = std::filesystem::absolute(out).string();
+  teach.teach_file = out;
   node->publish("SERVO_CONTROL", teach);
   if (!spin_until([&] { return !result.empty(); })) {
     log_error("the servo did not answer the teach order");

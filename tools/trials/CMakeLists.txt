@@ -14,9 +14,16 @@ add_library(vsgrasp_trials
   src/child_process.cpp
   src/binaries.cpp
   src/progress.cpp
-  src/job.cpp)
+  src/job.cpp
+  src/fault_link.cpp
+  src/csv_reader.cpp
+  src/network_fault_campaign.cpp)
 target_include_directories(vsgrasp_trials PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vsgrasp_trials PUBLIC vsgrasp_common vsgrasp_sim_physics CLI11::CLI11)
+target_link_libraries(vsgrasp_trials PUBLIC vsgrasp_common vsgrasp_sim_physics vsgrasp_lcm_relay CLI11::CLI11)
 
 add_executable(vsgrasp-trials src/main.cpp)
 target_link_libraries(vsgrasp-trials PRIVATE vsgrasp_trials)
+
+# The network-fault table (docs/reliability.md): one vsgrasp-trials run per condition.
+add_executable(vsgrasp-network-faults src/network_faults_main.cpp)
+target_link_libraries(vsgrasp-network-faults PRIVATE vsgrasp_trials)

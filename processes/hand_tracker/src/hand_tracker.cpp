@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <numeric>
 
 #include "vsgrasp/common/camera_model.hpp"
@@ -36,6 +37,36 @@ double affine_residual(const std::vector<Eigen::Vector3d>& object, const std::ve
   double spread = 0;
   for (const auto& p : img) spread += (p - c).dot(p - c);
   return std::sqrt((A * x - b).squaredNorm() / n) / std::sqrt(spread / n + 1e-12);
+}
+
+// The next m-subset of 0..n-1 in lexicographic order; false after the last.
+bool next_subset(std::vector<int>& pick, std::size_t n) {
+  const std::size_t m = pick.size();
+  int i = static_cast<int>(m) - 1;
+  while (i >= 0 && pick[static_cast<std::size_t>(i)] == static_cast<int>(n - m) + i) --i;
+  if (i < 0) return false;
+  ++pick[static_cast<std::size_t>(i)];
+  for (std::size_t j = static_cast<std::size_t>(i) + 1; j < m; ++j) pick[j] = pick[j - 1] + 1;
+  return true;
+}
+
+// Whether candidates could be the plate's roundels at all: alike in size (the
+// same circles, a few centimetres apart) and no farther apart than the
+// layout allows for that size. Only ellipse sizes are known here (px).
+bool plausible_group(const PlateObservation& obs, const std::vector<int>& pick) {
+  double amin = 1e9, amax = 0;
+  for (int i : pick) {
+    const double a = obs.markers[static_cast<std::size_t>(i)].semi_major;
+    amin = std::min(amin, a);
+    amax = std::max(amax, a);
+  }
+  if (amax > 1.6 * amin + 2.0) return false;
+  for (std::size_t i = 0; i < pick.size(); ++i)
+    for (std::size_t j = i + 1; j < pick.size(); ++j)
+      if (cv::norm(obs.markers[static_cast<std::size_t>(pick[i])].centre - obs.markers[static_cast<std::size_t>(pick[j])].centre) >
+          9.0 * amax + 4.0)
+        return false;
+  return true;
 }
 
 }  // namespace
@@ -111,7 +142,94 @@ bool HandTracker::identify_from_last(const PlateObservation& obs, std::vector<cv
     taken[static_cast<std::size_t>(best)] = true;
     ordered[i] = obs.markers[static_cast<std::size_t>(best)].centre;
   }
-  pose = estimator_.estimate(object_, ordered, &*last_pose_);
+  return solve(ordered, pose, true);
+}
+
+bool HandTracker::ellipses_agree(const PlateObservation& obs, const std::vector<cv::Point2d>& ordered,
+                                 const vpHomogeneousMatrix& cMm) {
+  if (std::string(detector_->name()) != "roundel" || params_.ellipse_tolerance <= 0) return true;
+  const int n = 16;
+  for (std::size_t i = 0; i < ordered.size() && i < object_.size(); ++i) {
+    const MarkerCandidate* c = nullptr;
+    for (const auto& m : obs.markers)
+      if (m.centre == ordered[i]) c = &m;
+    if (!c) continue;
+    // The outer circle's image: rim points sampled evenly in angle have the
+    // covariance a^2/2, b^2/2 along the ellipse's axes.
+    std::vector<Eigen::Vector3d> rim;
+    const double r = layout_.outer_diameter / 2;
+    for (int k = 0; k < n; ++k) rim.push_back(object_[i] + Eigen::Vector3d(r * std::cos(2 * M_PI * k / n), r * std::sin(2 * M_PI * k / n), 0));
+    const auto img = estimator_.project(rim, cMm);
+    cv::Point2d mean(0, 0);
+    for (const auto& p : img) mean += p * (1.0 / n);
+    double sxx = 0, syy = 0, sxy = 0;
+    for (const auto& p : img) {
+      sxx += (p.x - mean.x) * (p.x - mean.x) / n;
+      syy += (p.y - mean.y) * (p.y - mean.y) / n;
+      sxy += (p.x - mean.x) * (p.y - mean.y) / n;
+    }
+    const double tr = sxx + syy, root = std::sqrt(std::max(0.0, tr * tr / 4 - (sxx * syy - sxy * sxy)));
+    const double a = std::sqrt(2 * (tr / 2 + root)), b = std::sqrt(2 * std::max(0.0, tr / 2 - root));
+    const double tol_a = params_.ellipse_tolerance * a + 1.5, tol_b = params_.ellipse_tolerance * b + 1.5;
+    if (std::abs(c->semi_major - a) > tol_a || std::abs(c->semi_minor - b) > tol_b) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "roundel %zu is %.1f x %.1f px, the pose predicts %.1f x %.1f px", i, c->semi_major,
+                    c->semi_minor, a, b);
+      why_ = buf;
+      return false;
+    }
+  }
+  return true;
+}
+
+bool HandTracker::choose(const PlanarSolutions& both, PoseResult& pose) {
+  const PoseResult& A = both.best;
+  const PoseResult& B = both.second;
+  if (!B.ok || both.separation_rad < params_.harmless_separation_deg * M_PI / 180) {
+    pose = A;  // one solution, or two the servo cannot tell apart
+    return true;
+  }
+  const double ratio = B.rms_px / std::max(A.rms_px, params_.residual_floor_px);
+  if (last_pose_) {
+    // Continuity with the last published pose, when it clearly favours one branch.
+    const double dA = rotation_distance(A.cMm, *last_pose_), dB = rotation_distance(B.cMm, *last_pose_);
+    if (dA <= 0.5 * dB) {
+      pose = A;
+      return true;
+    }
+    if (dB <= 0.5 * dA) {
+      // The image overrules the history only by a wide margin.
+      pose = ratio >= 2 * params_.ambiguity_ratio ? A : B;
+      return true;
+    }
+  }
+  if (ratio >= params_.ambiguity_ratio) {
+    pose = A;
+    return true;
+  }
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "ambiguous plane pose: two solutions %.0f deg apart with residuals %.2f and %.2f px (ratio %.1f below %.1f)%s",
+                both.separation_rad * 180 / M_PI, A.rms_px, B.rms_px, ratio, params_.ambiguity_ratio,
+                last_pose_ ? ", the last pose favours neither" : " and no last pose to decide");
+  why_ = buf;
+  return false;
+}
+
+bool HandTracker::solve(const std::vector<cv::Point2d>& ordered, PoseResult& pose, bool use_last) {
+  if (!params_.resolve_ambiguity) {
+    pose = estimator_.estimate(object_, ordered, use_last && last_pose_ ? &*last_pose_ : nullptr);
+  } else {
+    const PlanarSolutions both = estimator_.estimate_both(object_, ordered);
+    if (!both.best.ok) {
+      why_ = "no valid pose for the identified markers";
+      pose = PoseResult();
+      return false;
+    }
+    if (!choose(both, pose)) return false;
+  }
+  if (pose.ok && pose.rms_px > params_.max_reprojection_px)
+    why_ = "reprojection error " + std::to_string(pose.rms_px) + " px above " + std::to_string(params_.max_reprojection_px);
   return pose.ok && pose.rms_px <= params_.max_reprojection_px;
 }
 
@@ -130,6 +248,10 @@ bool HandTracker::identify_full(const PlateObservation& obs, std::vector<cv::Poi
   while (true) {
     std::vector<cv::Point2d> pts;
     for (int i : pick) pts.push_back(obs.markers[static_cast<std::size_t>(i)].centre);
+    if (params_.resolve_ambiguity && !plausible_group(obs, pick)) {
+      if (!next_subset(pick, n)) break;
+      continue;
+    }
     // ...in angular order around their centroid, every rotation and both directions.
     cv::Point2d c(0, 0);
     for (const auto& p : pts) c += p * (1.0 / m);
@@ -144,24 +266,65 @@ bool HandTracker::identify_full(const PlateObservation& obs, std::vector<cv::Poi
         if (std::isfinite(r)) options.push_back({r, o});
       }
     }
-    // Next subset.
-    int i = static_cast<int>(m) - 1;
-    while (i >= 0 && pick[static_cast<std::size_t>(i)] == static_cast<int>(n - m) + i) --i;
-    if (i < 0) break;
-    ++pick[static_cast<std::size_t>(i)];
-    for (std::size_t j = static_cast<std::size_t>(i) + 1; j < m; ++j) pick[j] = pick[j - 1] + 1;
+    if (!next_subset(pick, n)) break;
   }
   std::sort(options.begin(), options.end(), [](const Option& a, const Option& b) { return a.residual < b.residual; });
-  bool found = false;
-  for (std::size_t k = 0; k < std::min<std::size_t>(options.size(), 6); ++k) {
-    const PoseResult p = estimator_.estimate(object_, options[k].points, nullptr);
-    if (p.ok && (!found || p.rms_px < pose.rms_px)) {
-      pose = p;
-      ordered = options[k].points;
-      found = true;
+  const std::size_t tried = std::min<std::size_t>(options.size(), 6);
+  if (!params_.resolve_ambiguity) {
+    // The tracker before issue 11: the smallest residual, no margin.
+    bool found = false;
+    for (std::size_t k = 0; k < tried; ++k) {
+      const PoseResult p = estimator_.estimate(object_, options[k].points, nullptr);
+      if (p.ok && (!found || p.rms_px < pose.rms_px)) {
+        pose = p;
+        ordered = options[k].points;
+        found = true;
+      }
+    }
+    return found && pose.rms_px <= params_.max_reprojection_px;
+  }
+  struct Solved {
+    PlanarSolutions both;
+    std::size_t option;
+  };
+  std::vector<Solved> solved;
+  for (std::size_t k = 0; k < tried; ++k) {
+    const PlanarSolutions b = estimator_.estimate_both(object_, options[k].points);
+    // An ordering whose roundels do not have the sizes its pose predicts is
+    // no candidate (4 clutter rings can fit the layout's shape, rarely its sizes too).
+    if (b.best.ok && ellipses_agree(obs, options[k].points, b.best.cMm)) solved.push_back({b, k});
+  }
+  if (solved.empty()) {
+    if (why_.empty()) why_ = "markers could not be identified";
+    return false;
+  }
+  std::sort(solved.begin(), solved.end(), [](const Solved& a, const Solved& b) { return a.both.best.rms_px < b.both.best.rms_px; });
+  const PoseResult& best = solved[0].both.best;
+  if (params_.min_order_margin > 0 && best.rms_px <= params_.max_reprojection_px) {
+    // The next ordering that means another pose must explain the image
+    // clearly worse; otherwise the identification is a guess.
+    for (std::size_t j = 1; j < solved.size(); ++j) {
+      const PoseResult& o = solved[j].both.best;
+      if (rotation_distance(o.cMm, best.cMm) < 5 * M_PI / 180 && translation_distance(o.cMm, best.cMm) < 0.01) continue;
+      const double margin = o.rms_px / std::max(best.rms_px, params_.residual_floor_px);
+      if (margin < params_.min_order_margin) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "marker order ambiguous: best %.2f px, another ordering %.2f px (margin %.1f below %.1f)",
+                      best.rms_px, o.rms_px, margin, params_.min_order_margin);
+        why_ = buf;
+        return false;
+      }
+      break;
     }
   }
-  return found && pose.rms_px <= params_.max_reprojection_px;
+  ordered = options[solved[0].option].points;
+  if (!choose(solved[0].both, pose)) return false;
+  const double limit = last_pose_ ? params_.max_reprojection_px : std::min(params_.max_reprojection_px, params_.max_identification_px);
+  if (pose.rms_px > limit) {
+    why_ = "reprojection error " + std::to_string(pose.rms_px) + " px above " + std::to_string(limit);
+    return false;
+  }
+  return true;
 }
 
 std::vector<cv::Point2d> HandTracker::ring_bias(const vpHomogeneousMatrix& cMm) const {
@@ -216,6 +379,7 @@ tracked_pose_t HandTracker::process(const cv::Mat& gray_in, int64_t source_utime
     return lost(source_utime, "image is " + std::to_string(gray_in.cols) + "x" + std::to_string(gray_in.rows) +
                                   ", the calibration " + std::to_string(camera_.width) + "x" + std::to_string(camera_.height));
   const cv::Mat gray = gray_in.isContinuous() ? gray_in : gray_in.clone();
+  why_.clear();
   PlateObservation obs = detector_->detect(gray, last_pose_ ? last_centres_ : std::vector<cv::Point2d>{});
   std::vector<cv::Point2d> ordered;
   PoseResult pose;
@@ -223,11 +387,11 @@ tracked_pose_t HandTracker::process(const cv::Mat& gray_in, int64_t source_utime
   if (obs.identified) {
     if (obs.markers.size() == object_.size()) {
       for (const auto& c : obs.markers) ordered.push_back(c.centre);
-      pose = estimator_.estimate(object_, ordered, last_pose_ ? &*last_pose_ : nullptr);
-      ok = pose.ok && pose.rms_px <= params_.max_reprojection_px;
+      ok = solve(ordered, pose, true);
     }
   } else if (obs.markers.size() >= object_.size()) {
     ok = identify_from_last(obs, ordered, pose) || identify_full(obs, ordered, pose);
+    if (ok && params_.resolve_ambiguity && !ellipses_agree(obs, ordered, pose.cMm)) ok = false;
   }
   PlateObservation used;
   if (ok)
@@ -237,6 +401,7 @@ tracked_pose_t HandTracker::process(const cv::Mat& gray_in, int64_t source_utime
   detector_->feedback(ok, ok ? used : obs);
   if (!ok) {
     std::string why = !obs.failure.empty() ? obs.failure
+                      : !why_.empty() ? why_
                       : pose.ok ? "reprojection error " + std::to_string(pose.rms_px) + " px above " +
                                       std::to_string(params_.max_reprojection_px)
                                 : "markers could not be identified";

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/calib3d.hpp>
+#include <algorithm>
 #include <visp3/core/vpPoint.h>
+#include <visp3/core/vpThetaUVector.h>
 #include <visp3/vision/vpPose.h>
 
 #include "vsgrasp/common/camera_model.hpp"
@@ -65,6 +67,12 @@ PoseResult PlatePoseEstimator::estimate(const std::vector<Eigen::Vector3d>& obje
     }
     if (!std::isfinite(best)) return r;
   }
+  return finish(cMm, object, image);
+}
+
+PoseResult PlatePoseEstimator::finish(const vpHomogeneousMatrix& cMm, const std::vector<Eigen::Vector3d>& object,
+                                      const std::vector<cv::Point2d>& image) const {
+  PoseResult r;
   // Behind the camera, not a number, or the plate seen from its back (its
   // markers are printed on the front): no pose.
   if (!(cMm[2][3] > 0) || !std::isfinite(cMm[0][3]) || !std::isfinite(cMm[1][3])) return r;
@@ -77,9 +85,63 @@ PoseResult PlatePoseEstimator::estimate(const std::vector<Eigen::Vector3d>& obje
     r.max_px = std::max(r.max_px, e);
   }
   r.rms_px = std::sqrt(sum / proj.size());
+  if (!std::isfinite(r.rms_px)) return r;
   r.cMm = cMm;
   r.ok = true;
   return r;
+}
+
+PlanarSolutions PlatePoseEstimator::estimate_both(const std::vector<Eigen::Vector3d>& object,
+                                                  const std::vector<cv::Point2d>& image) const {
+  PlanarSolutions out;
+  if (K_.empty() || object.size() != image.size() || object.size() < 4) return out;
+  std::vector<cv::Point2d> normalised;
+  cv::undistortPoints(image, normalised, K_, D_);
+  std::vector<cv::Point3d> obj;
+  for (const auto& p : object) obj.emplace_back(p.x(), p.y(), p.z());
+  std::vector<cv::Mat> rvecs, tvecs;
+  try {
+    cv::solvePnPGeneric(obj, normalised, cv::Mat::eye(3, 3, CV_64F), cv::noArray(), rvecs, tvecs, false, cv::SOLVEPNP_IPPE);
+  } catch (const cv::Exception&) {
+    return out;
+  }
+  vpPose pose;
+  for (std::size_t i = 0; i < object.size(); ++i) {
+    vpPoint P(object[i].x(), object[i].y(), object[i].z());
+    P.set_x(normalised[i].x);
+    P.set_y(normalised[i].y);
+    pose.addPoint(P);
+  }
+  std::vector<PoseResult> sols;
+  for (std::size_t k = 0; k < rvecs.size(); ++k) {
+    cv::Matx33d R;
+    cv::Rodrigues(rvecs[k], R);
+    vpHomogeneousMatrix M;
+    for (unsigned i = 0; i < 3; ++i) {
+      for (unsigned j = 0; j < 3; ++j) M[i][j] = R(static_cast<int>(i), static_cast<int>(j));
+      M[i][3] = tvecs[k].at<double>(static_cast<int>(i));
+    }
+    try {
+      pose.computePose(vpPose::VIRTUAL_VS, M);  // refines M in place
+    } catch (const vpException&) {
+      continue;
+    }
+    const PoseResult r = finish(M, object, image);
+    if (r.ok) sols.push_back(r);
+  }
+  if (sols.empty()) return out;
+  std::sort(sols.begin(), sols.end(), [](const PoseResult& a, const PoseResult& b) { return a.rms_px < b.rms_px; });
+  out.best = sols[0];
+  if (sols.size() > 1) {
+    const vpRotationMatrix Ra = sols[0].cMm.getRotationMatrix(), Rb = sols[1].cMm.getRotationMatrix();
+    out.separation_rad = vpThetaUVector(Ra.t() * Rb).getTheta();
+    // Refined onto the same minimum: one solution.
+    if (out.separation_rad > 1e-4 || (sols[0].cMm.getTranslationVector() - sols[1].cMm.getTranslationVector()).frobeniusNorm() > 1e-6)
+      out.second = sols[1];
+    else
+      out.separation_rad = 0;
+  }
+  return out;
 }
 
 }  // namespace vsgrasp::hand

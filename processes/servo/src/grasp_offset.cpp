@@ -1,5 +1,7 @@
 #include "vsgrasp/servo/grasp_offset.hpp"
 
+#include <cctype>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -82,9 +84,22 @@ void save_grasp_offset(const GraspOffset& g, const std::string& path) {
     os << "arm: [" << g.arm_taught[0] << ", " << g.arm_taught[1] << ", " << g.arm_taught[2] << ", " << g.arm_taught[3]
        << ", " << g.arm_taught[4] << "]  # arm joints at the teach (reported)\n";
   os << "symmetry_order: " << g.symmetry_order << "\n";
-  std::string taught = g.taught;
-  for (char& c : taught)
-    if (c == '"' || c == '\n') c = ' ';
+  // A YAML double-quoted scalar: backslash, quote and control characters
+  // escaped, so that any text loads back as it was.
+  std::string taught;
+  for (const char c : g.taught) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      taught += '\\';
+      taught += c;
+    } else if (u < 0x20 || u == 0x7f) {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02x", u);
+      taught += hex;
+    } else {
+      taught += c;
+    }
+  }
   os << "taught: \"" << taught << "\"\n";
   const std::string tmp = path + ".tmp";
   {
@@ -134,6 +149,23 @@ vpHomogeneousMatrix closest_symmetric_object_pose(const vpHomogeneousMatrix& des
                                                  const vpHomogeneousMatrix& measured) {
   if (n == 1) return desired;
   return desired * rz(best_z_rotation(desired, vpHomogeneousMatrix(), measured, n));
+}
+
+std::string teach_file_problem(const std::string& name) {
+  if (name.empty()) return "teach_file is empty";
+  if (name.size() > 64) return "teach_file is longer than 64 characters";
+  if (name.front() == '.') return "teach_file '" + name + "' starts with '.'";
+  for (char ch : name)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.'))
+      return "teach_file '" + name + "' is not a bare file name (only letters, digits, '_', '-', '.')";
+  if (name.size() < 6 || name.compare(name.size() - 5, 5, ".yaml") != 0)
+    return "teach_file '" + name + "' does not end in .yaml";
+  return "";
+}
+
+std::string teach_path(const std::string& configured_file, const std::string& name) {
+  const std::size_t slash = configured_file.rfind('/');
+  return slash == std::string::npos ? name : configured_file.substr(0, slash + 1) + name;
 }
 
 }  // namespace vsgrasp::servo

@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
   int64_t cycles = 0;
   State last_state = sm->state();
 
+  const int64_t boot_utime = wall_utime();
   auto run_cycle = [&](int64_t source) {
     const int64_t now = clock.now();
     const ServoCycle cy = sm->step(now, source);
@@ -124,7 +125,9 @@ int main(int argc, char** argv) {
       h.max_effort = 1.0;
       node->publish("HAND_COMMAND", h);
     }
-    node->publish("SERVO_STATUS", cy.status);
+    servo_status_t status = cy.status;
+    status.boot_utime = boot_utime;  // which run of the servo this is (a restart changes it)
+    node->publish("SERVO_STATUS", status);
     if (cy.status.state != last_state || cy.transitioned)
       log_info(state_name(last_state), " -> ", cy.status.state_name, ": ", cy.status.transition_reason);
     last_state = cy.status.state;
@@ -144,25 +147,50 @@ int main(int argc, char** argv) {
     pending_source = std::max(pending_source, source);
   };
 
-  node->subscribe<tracked_pose_t>("OBJECT_POSE", [&](const tracked_pose_t& m, const MessageInfo&) {
+  // Every utime from the network is checked by the clock before the state
+  // machine or the clock sees it; a pose moves the sim clock only once the
+  // state machine has accepted it.
+  uint64_t time_refusals = 0;
+  auto time_refused = [&](const char* channel, int64_t utime, Clock::Verdict v) {
+    ++time_refusals;
+    if (time_refusals <= 5 || time_refusals % 100 == 0)
+      log_warn(channel, " refused: utime ", utime, " is ", verdict_name(v), " (clock at ", clock.now(), "); ",
+               time_refusals, " so far");
+  };
+  auto on_tracked = [&](const char* channel, const tracked_pose_t& m, bool object) {
+    const Clock::Verdict v = clock.check(m.source_utime);
+    if (!usable(v)) return time_refused(channel, m.source_utime, v);
+    const std::string why = object ? sm->on_object_pose(m, clock.now()) : sm->on_hand_pose(m, clock.now());
+    if (!why.empty()) {
+      log_warn(channel, " refused: ", why);
+      return;
+    }
     if (clock.is_sim()) clock.observe(m.source_utime);
-    const std::string why = sm->on_object_pose(m, clock.now());
-    if (!why.empty()) log_warn("OBJECT_POSE refused: ", why);
-    else on_pose(m.source_utime);
-  });
-  node->subscribe<tracked_pose_t>("HAND_POSE", [&](const tracked_pose_t& m, const MessageInfo&) {
-    if (clock.is_sim()) clock.observe(m.source_utime);
-    const std::string why = sm->on_hand_pose(m, clock.now());
-    if (!why.empty()) log_warn("HAND_POSE refused: ", why);
-    else on_pose(m.source_utime);
-  });
+    on_pose(m.source_utime);
+  };
+  node->subscribe<tracked_pose_t>("OBJECT_POSE",
+                                  [&](const tracked_pose_t& m, const MessageInfo&) { on_tracked("OBJECT_POSE", m, true); });
+  node->subscribe<tracked_pose_t>("HAND_POSE",
+                                  [&](const tracked_pose_t& m, const MessageInfo&) { on_tracked("HAND_POSE", m, false); });
   node->subscribe<joint_state_t>("ROBOT_STATE", [&](const joint_state_t& m, const MessageInfo&) {
-    const std::string why = sm->on_robot_state(m);
+    // ROBOT_STATE is the robot's own heartbeat: a well-formed one drives the
+    // sim clock, and a run of them far in the past means the robot restarted.
+    RobotInput parsed;
+    std::string why = read_joint_state(m, *model, &parsed);
+    if (why.empty()) {
+      const Clock::Verdict v = clock.is_sim() ? clock.observe(m.utime) : clock.check(m.utime);
+      if (!usable(v)) return time_refused("ROBOT_STATE", m.utime, v);
+      if (v == Clock::Verdict::Restarted) {
+        log_warn("ROBOT_STATE: the clock went back to ", m.utime, ": the robot or the simulator restarted");
+        sm->on_clock_restart(clock.now());
+        last_cycle_source = latest_source = pending_source = 0;
+      }
+      why = sm->on_robot_state(m, clock.now());
+    }
     if (!why.empty()) {
       log_warn("ROBOT_STATE refused: ", why);
       return;
     }
-    if (clock.is_sim()) clock.observe(m.utime);
     if (start && sm->state() == servo_status_t::STATE_IDLE) {
       servo_control_t go{};
       go.command = servo_control_t::COMMAND_START;
@@ -195,6 +223,6 @@ int main(int argc, char** argv) {
   node->publish("BASE_COMMAND", b);
   const auto& r = sm->refusals();
   log_info(cycles, " cycles; refused: ", r.object, " object, ", r.hand, " hand, ", r.robot, " robot state, ", r.control,
-           " control messages");
+           " control messages, ", time_refusals, " for their utime");
   return 0;
 }

@@ -111,7 +111,7 @@ bool ServoStateMachine::running() const {
 std::string ServoStateMachine::on_object_pose(const tracked_pose_t& m, int64_t now) {
   std::string why = check_tracked_pose(m, "o");
   if (why.empty() && object_.received && m.source_utime <= object_.source_utime) why = "not newer than the last object pose";
-  if (why.empty() && now > 0 && m.source_utime > now + 1000000) why = "from the future";
+  if (why.empty() && now > 0 && m.source_utime > now + kFutureBound) why = "from the future";
   if (!why.empty()) {
     ++refusals_.object;
     refusals_.last = "OBJECT_POSE refused: " + why;
@@ -128,7 +128,7 @@ std::string ServoStateMachine::on_object_pose(const tracked_pose_t& m, int64_t n
 std::string ServoStateMachine::on_hand_pose(const tracked_pose_t& m, int64_t now) {
   std::string why = check_tracked_pose(m, "h");
   if (why.empty() && hand_.received && m.source_utime <= hand_.source_utime) why = "not newer than the last hand pose";
-  if (why.empty() && now > 0 && m.source_utime > now + 1000000) why = "from the future";
+  if (why.empty() && now > 0 && m.source_utime > now + kFutureBound) why = "from the future";
   if (!why.empty()) {
     ++refusals_.hand;
     refusals_.last = "HAND_POSE refused: " + why;
@@ -142,9 +142,10 @@ std::string ServoStateMachine::on_hand_pose(const tracked_pose_t& m, int64_t now
   return "";
 }
 
-std::string ServoStateMachine::on_robot_state(const joint_state_t& m) {
+std::string ServoStateMachine::on_robot_state(const joint_state_t& m, int64_t now) {
   RobotInput r;
   std::string why = read_joint_state(m, *model_, &r);
+  if (why.empty() && now > 0 && m.utime > now + kFutureBound) why = "from the future";
   if (why.empty() && robot_.received && m.utime < robot_.utime) why = "older than the last robot state";
   if (!why.empty()) {
     ++refusals_.robot;
@@ -213,8 +214,12 @@ std::string ServoStateMachine::on_control(const servo_control_t& m, int64_t now)
       return "";
     case servo_control_t::COMMAND_TEACH:
       if (running()) return refuse("teach only when not running");
+      if (!m.teach_file.empty()) {
+        const std::string why = teach_file_problem(m.teach_file);
+        if (!why.empty()) return refuse(why);
+      }
       teach_pending_ = true;
-      teach_file_ = m.teach_file.empty() ? config_.grasp_offset_file : m.teach_file;
+      teach_file_ = m.teach_file.empty() ? config_.grasp_offset_file : teach_path(config_.grasp_offset_file, m.teach_file);
       teach_since_ = now;
       teach_result_ = "teach pending";
       return "";
@@ -226,6 +231,13 @@ std::string ServoStateMachine::on_control(const servo_control_t& m, int64_t now)
     default:
       return refuse("unknown command " + std::to_string(m.command));
   }
+}
+
+void ServoStateMachine::on_clock_restart(int64_t now) {
+  object_ = PoseInput{};
+  hand_ = PoseInput{};
+  robot_ = RobotInput{};
+  if (running()) fail("the clock went back: the robot or the simulator restarted", now, S::STATE_FAILED);
 }
 
 void ServoStateMachine::transition(State to, const std::string& reason, int64_t now, bool resume) {

@@ -19,6 +19,15 @@ bool refuse(GateCounters& c, std::string* why, const std::string& w) {
 }
 }  // namespace
 
+bool command_is_late(int64_t utime, int64_t now, double watchdog_s) {
+  return static_cast<double>(now - utime) * 1e-6 > watchdog_s;
+}
+
+bool command_is_stale(int64_t utime, int64_t source_utime, int64_t now, double stale_bound_s) {
+  if (utime > now + 1000000) return false;  // another clock: not judged
+  return static_cast<double>(utime - source_utime) * 1e-6 > stale_bound_s;
+}
+
 JointVelocityGate::JointVelocityGate(const RobotModel& model, std::vector<std::string> joints, double max_acceleration,
                                      double watchdog_s)
     : joints_(std::move(joints)), max_acceleration_(max_acceleration), watchdog_s_(watchdog_s) {
@@ -42,6 +51,14 @@ bool JointVelocityGate::accept(const joint_command_t& cmd, int64_t now, std::str
     if (!seen.insert(cmd.name[i]).second) return refuse(counters_, why, "joint '" + cmd.name[i] + "' given twice");
     if (!std::isfinite(cmd.velocity[i])) return refuse(counters_, why, "non-finite velocity for '" + cmd.name[i] + "'");
   }
+  if (command_is_late(cmd.utime, now, watchdog_s_)) {
+    ++counters_.late;
+    if (why) *why = "older than the watchdog on arrival (" + std::to_string((now - cmd.utime) / 1000) + " ms)";
+    return false;
+  }
+  bool moving = false;
+  for (double v : cmd.velocity) moving = moving || v != 0.0;
+  if (moving && command_is_stale(cmd.utime, cmd.source_utime, now, stale_bound_s_)) ++counters_.stale;
   // A command is the whole group's: joints it does not name stop.
   for (const auto& j : joints_) target_[j] = 0;
   for (std::size_t i = 0; i < cmd.name.size(); ++i) {
@@ -79,6 +96,13 @@ void BaseGate::reset() {
 bool BaseGate::accept(const base_command_t& cmd, int64_t now, std::string* why) {
   if (!std::isfinite(cmd.vx) || !std::isfinite(cmd.vy) || !std::isfinite(cmd.wz))
     return refuse(counters_, why, "non-finite base velocity");
+  if (command_is_late(cmd.utime, now, watchdog_s_)) {
+    ++counters_.late;
+    if (why) *why = "older than the watchdog on arrival (" + std::to_string((now - cmd.utime) / 1000) + " ms)";
+    return false;
+  }
+  const bool moving = cmd.vx != 0.0 || cmd.vy != 0.0 || cmd.wz != 0.0;
+  if (moving && command_is_stale(cmd.utime, cmd.source_utime, now, stale_bound_s_)) ++counters_.stale;
   // Linear speed limited as a vector, keeping its direction.
   const double v = std::hypot(cmd.vx, cmd.vy), s = v > max_lin_ ? max_lin_ / v : 1.0;
   target_[0] = cmd.vx * s;

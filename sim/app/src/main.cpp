@@ -160,6 +160,10 @@ int main(int argc, char** argv) {
   app.add_flag("--lockstep", lockstep, "advance a frame only once the servo answered the last image");
   app.add_option("--lockstep-timeout", lockstep_timeout, "wall seconds to wait for that answer")->capture_default_str();
   app.add_option("--fps", opts.fps, "camera frame rate")->capture_default_str();
+  app.add_option("--stale-bound", opts.stale_bound,
+                 "s: a moving command computed from an image older than this is counted in SIM_STATUS.stale_commands "
+                 "(the servo's stale_bound)")
+      ->capture_default_str();
   app.add_option("--latency", opts.latency, "camera latency, capture to publication (s, sim time)")->capture_default_str();
   app.add_option("--state-rate", opts.state_rate, "ROBOT_STATE rate (Hz)")->capture_default_str();
   app.add_option("--format", format, "image format: gray, rgb, bgr, mjpeg")->capture_default_str();
@@ -228,9 +232,29 @@ int main(int argc, char** argv) {
       sim->on_control(c);
     }
     bool reset_seen = false;
-    node.subscribe<joint_command_t>("ARM_COMMAND", [&](const joint_command_t& c, const MessageInfo&) { sim->on_arm_command(c); });
-    node.subscribe<joint_command_t>("HEAD_COMMAND", [&](const joint_command_t& c, const MessageInfo&) { sim->on_head_command(c); });
-    node.subscribe<base_command_t>("BASE_COMMAND", [&](const base_command_t& c, const MessageInfo&) { sim->on_base_command(c); });
+    // Commands acted on stale data and late commands are logged (the first 20,
+    // then every 100th): they should not happen.
+    uint64_t stale_logged = 0, late_logged = 0;
+    auto gated = [&](const char* channel, int64_t utime, int64_t source, const std::function<void()>& apply) {
+      const uint64_t stale = sim->stale_commands(), late = sim->late_commands();
+      apply();
+      if (sim->stale_commands() > stale && (++stale_logged <= 20 || stale_logged % 100 == 0))
+        log_warn(channel, " moved the robot on stale data: computed ", (utime - source) / 1000,
+                 " ms after its image (utime ", utime, ", source_utime ", source, "); ", sim->stale_commands(),
+                 " such commands so far");
+      if (sim->late_commands() > late && (++late_logged <= 20 || late_logged % 100 == 0))
+        log_warn(channel, " refused: ", (sim->utime() - utime) / 1000, " ms old on arrival, older than the watchdog; ",
+                 sim->late_commands(), " late commands so far");
+    };
+    node.subscribe<joint_command_t>("ARM_COMMAND", [&](const joint_command_t& c, const MessageInfo&) {
+      gated("ARM_COMMAND", c.utime, c.source_utime, [&] { sim->on_arm_command(c); });
+    });
+    node.subscribe<joint_command_t>("HEAD_COMMAND", [&](const joint_command_t& c, const MessageInfo&) {
+      gated("HEAD_COMMAND", c.utime, c.source_utime, [&] { sim->on_head_command(c); });
+    });
+    node.subscribe<base_command_t>("BASE_COMMAND", [&](const base_command_t& c, const MessageInfo&) {
+      gated("BASE_COMMAND", c.utime, c.source_utime, [&] { sim->on_base_command(c); });
+    });
     node.subscribe<hand_command_t>("HAND_COMMAND", [&](const hand_command_t& c, const MessageInfo&) { sim->on_hand_command(c); });
     node.subscribe<sim_control_t>("SIM_CONTROL", [&](const sim_control_t& c, const MessageInfo&) {
       std::string why;
@@ -311,7 +335,8 @@ int main(int argc, char** argv) {
     }
     const sim_status_t s = sim->status();
     log_info("stopped at sim time ", (sim->utime() - opts.start_utime) * 1e-6, " s: ", s.frame, " frames, ", s.rejected_commands,
-             " rejected commands, ", s.watchdog_stops, " watchdog stops, ", s.lockstep_timeouts, " lockstep time-outs");
+             " rejected commands, ", s.watchdog_stops, " watchdog stops, ", s.lockstep_timeouts, " lockstep time-outs, ",
+             s.stale_commands, " stale commands, ", s.late_commands, " late commands");
     return 0;
   } catch (const RobotModelError& e) {
     log_error(e.what());

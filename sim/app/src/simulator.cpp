@@ -61,6 +61,10 @@ Simulator::Simulator(const SimulatorOptions& options, SimOutputs outputs)
   arm_ = std::make_unique<JointVelocityGate>(*model_, kArm, kArmAcceleration, options_.watchdog);
   head_ = std::make_unique<JointVelocityGate>(*model_, kHead, kHeadAcceleration, options_.watchdog);
   base_ = BaseGate(0.55, 2.0, 0.5, 1.5, options_.watchdog);
+  if (!(options_.stale_bound > 0)) throw std::invalid_argument("stale bound must be positive");
+  arm_->set_stale_bound(options_.stale_bound);
+  head_->set_stale_bound(options_.stale_bound);
+  base_.set_stale_bound(options_.stale_bound);
   reported_ = kArm;
   reported_.push_back("RHand");
   reported_.insert(reported_.end(), kHead.begin(), kHead.end());
@@ -153,6 +157,14 @@ uint64_t Simulator::watchdog_stops() const {
   return arm_->counters().watchdog_stops + head_->counters().watchdog_stops + base_.counters().watchdog_stops;
 }
 
+uint64_t Simulator::late_commands() const {
+  return arm_->counters().late + head_->counters().late + base_.counters().late;
+}
+
+uint64_t Simulator::stale_commands() const {
+  return arm_->counters().stale + head_->counters().stale + base_.counters().stale;
+}
+
 int64_t Simulator::last_command_source_utime() const {
   return std::max({arm_->last_source_utime(), head_->last_source_utime(), base_.last_source_utime(),
                    hand_.last_source_utime()});
@@ -224,6 +236,8 @@ sim_status_t Simulator::status() const {
   s.rejected_commands = static_cast<int64_t>(rejected_commands());
   s.watchdog_stops = static_cast<int64_t>(watchdog_stops());
   s.lockstep_timeouts = static_cast<int64_t>(lockstep_timeouts_);
+  s.stale_commands = static_cast<int64_t>(stale_commands());
+  s.late_commands = static_cast<int64_t>(late_commands());
   s.message = message_;
   return s;
 }

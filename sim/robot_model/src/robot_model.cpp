@@ -1,5 +1,6 @@
 #include "vsgrasp/robot_model/robot_model.hpp"
 
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "vsgrasp/robot_model/urdf_pose.hpp"
@@ -40,7 +41,40 @@ std::shared_ptr<const RobotModel> RobotModel::load(const std::string& path) {
   return from_string(ss.str(), path);
 }
 
+namespace {
+// Refuses joints that do not form a tree (a link with two parent joints, or a
+// cycle) before urdfdom sees them: urdfdom refuses them too, but only after
+// linking the cycle with shared pointers, which it then leaks.
+void check_joint_tree(const std::string& xml, const std::string& source) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) return;  // urdfdom reports it
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return;
+  std::map<std::string, std::string> parent_of;  // child link -> parent link
+  for (const auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const auto* p = j->FirstChildElement("parent");
+    const auto* c = j->FirstChildElement("child");
+    const char* pl = p ? p->Attribute("link") : nullptr;
+    const char* cl = c ? c->Attribute("link") : nullptr;
+    if (!pl || !cl) continue;  // urdfdom reports it
+    if (!parent_of.emplace(cl, pl).second)
+      throw RobotModelError(source + ": link '" + std::string(cl) + "' is the child of more than one joint");
+  }
+  for (const auto& kv : parent_of) {
+    std::string link = kv.first;
+    for (std::size_t steps = 0;; ++steps) {
+      auto it = parent_of.find(link);
+      if (it == parent_of.end()) break;
+      if (steps > parent_of.size() || it->second == kv.first)
+        throw RobotModelError(source + ": the joints form a cycle through link '" + kv.first + "'");
+      link = it->second;
+    }
+  }
+}
+}  // namespace
+
 std::shared_ptr<const RobotModel> RobotModel::from_string(const std::string& xml, const std::string& source) {
+  check_joint_tree(xml, source);
   urdf::ModelInterfaceSharedPtr u;
   try {
     u = urdf::parseURDF(xml);
@@ -201,6 +235,7 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> KinematicChain::jacobian_base(const Eig
 Eigen::Matrix<double, 6, Eigen::Dynamic> KinematicChain::jacobian_tip(const Eigen::VectorXd& q) const {
   const Eigen::Matrix3d Rt = fk(q).linear().transpose();
   Eigen::Matrix<double, 6, Eigen::Dynamic> J = jacobian_base(q);
+  if (dof() == 0) return J;  // 6x0: Eigen's row blocks of an empty matrix offset a null pointer
   J.topRows<3>() = Rt * J.topRows<3>();
   J.bottomRows<3>() = Rt * J.bottomRows<3>();
   return J;

@@ -2,6 +2,9 @@
 #include "vsgrasp/procman/config.hpp"
 
 #include <cctype>
+#include <cerrno>
+#include <climits>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -54,6 +57,19 @@ struct Token {
     return tok_name(type);
   }
 };
+
+// Groups nest at most this deep (the parser recurses once per level).
+constexpr int kMaxGroupDepth = 32;
+
+// The value of a Number token (digits, maybe one '.') as a long, or -1 when
+// it does not fit: atoi/strtol would wrap or clamp it silently.
+long token_integer(const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (errno == ERANGE || end == text.c_str() || *end != '\0') return -1;
+  return v;
+}
 
 bool is_var_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
 bool is_var_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
@@ -181,7 +197,7 @@ class Parser {
       if (t.text == "cmd") {
         parse_command("", t);
       } else if (t.text == "group") {
-        parse_group("");
+        parse_group("", 1, t);
       } else if (t.text == "script") {
         parse_script();
       } else {
@@ -250,12 +266,12 @@ class Parser {
         const Token v = expect(Tok::Number, "expected a number for " + attr.text);
         if (attr.text == "stop_signal") {
           if (v.text.find('.') != std::string::npos) fail(v, "stop_signal must be an integer");
-          const int sig = std::atoi(v.text.c_str());
+          const long sig = token_integer(v.text);
           if (sig < 1 || sig > 64) fail(v, "stop_signal must be a signal number from 1 to 64");
-          cmd.stop_signal = sig;
+          cmd.stop_signal = static_cast<int>(sig);
         } else {
           const double s = std::atof(v.text.c_str());
-          if (s <= 0) fail(v, "stop_time_allowed must be positive");
+          if (!(s > 0) || !std::isfinite(s) || s > 86400) fail(v, "stop_time_allowed must be positive, at most 86400 s");
           cmd.stop_time_allowed = s;
         }
       } else {
@@ -269,7 +285,8 @@ class Parser {
     config_.commands.push_back(std::move(cmd));
   }
 
-  void parse_group(const std::string& parent) {
+  void parse_group(const std::string& parent, int depth, const Token& keyword) {
+    if (depth > kMaxGroupDepth) fail(keyword, "groups nested more than " + std::to_string(kMaxGroupDepth) + " deep");
     const Token name = expect(Tok::String, "expected the group name (a string) after 'group'");
     if (name.text.find('/') != std::string::npos) fail(name, "'/' is not allowed in a group name");
     if (name.text.find_first_not_of(" \t") == std::string::npos) fail(name, "empty group name");
@@ -278,7 +295,7 @@ class Parser {
     while (next_.type == Tok::Identifier) {
       const Token t = take();
       if (t.text == "cmd") parse_command(path, t);
-      else if (t.text == "group") parse_group(path);
+      else if (t.text == "group") parse_group(path, depth + 1, t);
       else fail(t, "expected cmd, group or '}', found '" + t.text + "'");
     }
     expect(Tok::Close, "expected cmd, group or '}'");
@@ -328,7 +345,9 @@ class Parser {
           a.type = ActionType::WaitMs;
           const Token v = expect(Tok::Number, "expected a number of milliseconds");
           if (v.text.find('.') != std::string::npos) fail(v, "wait ms takes an integer");
-          a.delay_ms = std::atoi(v.text.c_str());
+          const long ms = token_integer(v.text);
+          if (ms < 0 || ms > INT_MAX) fail(v, "wait ms must be at most " + std::to_string(INT_MAX));
+          a.delay_ms = static_cast<int>(ms);
         } else {
           a.type = ActionType::WaitStatus;
           parse_ident(a, false);
@@ -452,8 +471,13 @@ Config load_config(const std::string& path, const EnvLookup& env) {
 }
 
 void check_scripts(const Config& config) {
+  // Depth-first over run_script calls; a script checked once is not checked
+  // again (scripts that call the same script twice at every level would
+  // otherwise take exponential time).
+  std::set<const Script*> done;
   std::function<void(const Script&, std::vector<const Script*>&)> check =
       [&](const Script& s, std::vector<const Script*>& path) {
+        if (done.count(&s)) return;
         path.push_back(&s);
         for (const auto& a : s.actions) {
           if (a.type == ActionType::RunScript) {
@@ -471,6 +495,7 @@ void check_scripts(const Config& config) {
           }
         }
         path.pop_back();
+        done.insert(&s);
       };
   for (const auto& s : config.scripts) {
     std::vector<const Script*> path;

@@ -1,13 +1,11 @@
 #include "vsgrasp/procman/proc_stats.hpp"
 
-#include <dirent.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <map>
 #include <sstream>
 #include <string>
 
@@ -54,6 +52,8 @@ std::optional<ProcStats> read_proc_stats(pid_t pid) {
   ProcStats p;
   p.ppid = static_cast<pid_t>(std::atol(f[1].c_str()));
   p.pgid = static_cast<pid_t>(std::atol(f[2].c_str()));
+  p.sid = static_cast<pid_t>(std::atol(f[3].c_str()));
+  p.start_time = std::strtoull(f[19].c_str(), nullptr, 10);
   p.cpu_jiffies = std::strtoull(f[11].c_str(), nullptr, 10) + std::strtoull(f[12].c_str(), nullptr, 10);
   p.vsize = std::strtoll(f[20].c_str(), nullptr, 10);
   p.rss = std::strtoll(f[21].c_str(), nullptr, 10) * static_cast<int64_t>(sysconf(_SC_PAGESIZE));
@@ -63,45 +63,6 @@ std::optional<ProcStats> read_proc_stats(pid_t pid) {
 float cpu_share(uint64_t used, uint64_t elapsed) {
   if (elapsed == 0 || used > elapsed) return 0.0f;
   return static_cast<float>(static_cast<double>(used) / static_cast<double>(elapsed));
-}
-
-namespace {
-std::map<pid_t, ProcStats> all_processes() {
-  std::map<pid_t, ProcStats> out;
-  DIR* d = opendir("/proc");
-  if (!d) return out;
-  while (dirent* e = readdir(d)) {
-    char* end = nullptr;
-    const long pid = std::strtol(e->d_name, &end, 10);
-    if (!end || *end != '\0' || pid <= 0) continue;
-    if (auto s = read_proc_stats(static_cast<pid_t>(pid))) out[static_cast<pid_t>(pid)] = *s;
-  }
-  closedir(d);
-  return out;
-}
-}  // namespace
-
-std::vector<pid_t> descendants_of(pid_t root) {
-  const auto procs = all_processes();
-  std::vector<pid_t> out;
-  std::vector<pid_t> frontier{root};
-  while (!frontier.empty()) {
-    const pid_t p = frontier.back();
-    frontier.pop_back();
-    for (const auto& [pid, s] : procs)
-      if (s.ppid == p && pid != root) {
-        out.push_back(pid);
-        frontier.push_back(pid);
-      }
-  }
-  return out;
-}
-
-std::vector<pid_t> members_of_group(pid_t pgid) {
-  std::vector<pid_t> out;
-  for (const auto& [pid, s] : all_processes())
-    if (s.pgid == pgid) out.push_back(pid);
-  return out;
 }
 
 }  // namespace vsgrasp::procman

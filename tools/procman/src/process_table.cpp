@@ -102,6 +102,7 @@ bool ProcessTable::start(ManagedCommand& cmd, int32_t runid) {
   cmd.first_kill_s = -1;
   cmd.sigkill_sent = false;
   cmd.descendants_to_kill.clear();
+  cmd.reused_pids = 0;
   cmd.have_prev_cpu = false;
   cmd.cpu_usage = 0;
   close_output(cmd);
@@ -164,22 +165,47 @@ bool ProcessTable::start(ManagedCommand& cmd, int32_t runid) {
   fcntl(master, F_SETFD, FD_CLOEXEC);
   cmd.out_fd = master;
   cmd.pid = pid;
+  cmd.start_time = identify(pid).start_time;  // our unreaped child: it is that process
   cmd.exit_status = 0;
   ++cmd.starts;
   if (on_change_) on_change_(cmd);
   return true;
 }
 
+void ProcessTable::record_descendants(ManagedCommand& cmd) {
+  auto& known = cmd.descendants_to_kill;
+  // Gone ones are forgotten; one whose pid names another process now is
+  // counted (it is never signalled).
+  known.erase(std::remove_if(known.begin(), known.end(),
+                             [&](const ProcessIdentity& d) {
+                               if (still_same(d)) return false;
+                               if (identify(d.pid).pid != 0) ++cmd.reused_pids;
+                               return true;
+                             }),
+              known.end());
+  auto add = [&](const ProcessIdentity& d) {
+    if (std::find(known.begin(), known.end(), d) == known.end()) known.push_back(d);
+  };
+  // The command's own tree (its pid is ours until reaped), then what the
+  // recorded ones started since, wherever they have been re-parented.
+  if (cmd.pid > 0)
+    for (const auto& d : descendants_of(ProcessIdentity{cmd.pid, cmd.start_time})) add(d);
+  for (std::size_t i = 0; i < known.size(); ++i)
+    for (const auto& d : descendants_of(known[i])) add(d);
+}
+
+void ProcessTable::signal_recorded(ManagedCommand& cmd, int sig) {
+  for (const auto& d : cmd.descendants_to_kill)
+    if (signal_if_same(d, sig) == SignalResult::NotSame) ++cmd.reused_pids;
+}
+
 void ProcessTable::signal_tree(ManagedCommand& cmd, int sig) {
   if (cmd.pid <= 0) return;
   // the descendants first, found before the signal changes the tree
-  for (pid_t d : descendants_of(cmd.pid)) {
-    if (std::find(cmd.descendants_to_kill.begin(), cmd.descendants_to_kill.end(), d) == cmd.descendants_to_kill.end())
-      cmd.descendants_to_kill.push_back(d);
-  }
+  record_descendants(cmd);
   kill(-cmd.pid, sig);  // the process group (the command's pid: it is the session leader)
   kill(cmd.pid, sig);
-  for (pid_t d : cmd.descendants_to_kill) kill(d, sig);
+  signal_recorded(cmd, sig);
 }
 
 void ProcessTable::stop(ManagedCommand& cmd) {
@@ -233,20 +259,21 @@ void ProcessTable::read_output(ManagedCommand& cmd) {
 void ProcessTable::ended(ManagedCommand& cmd, int status) {
   if (cmd.out_fd >= 0) read_output(cmd);
   const bool was_stopping = cmd.first_kill_s >= 0;
+  const pid_t leader = cmd.pid;
   cmd.pid = 0;
   cmd.exit_status = status;
   close_output(cmd);
   if (was_stopping || exiting_) {
-    // what is left of the tree goes too (processes that escaped the group,
-    // or ignored the stop signal while their parent exited)
-    for (pid_t d : cmd.descendants_to_kill) {
-      if (auto s = read_proc_stats(d)) {
-        const bool orphan = s->ppid == 1 ||
-                            std::find(cmd.descendants_to_kill.begin(), cmd.descendants_to_kill.end(), s->ppid) !=
-                                cmd.descendants_to_kill.end();
-        if (orphan) kill(d, SIGKILL);
-      }
-    }
+    // What is left of the tree goes too (processes that escaped the group, or
+    // ignored the stop signal while their parent exited): the recorded
+    // descendants that are still the same processes, what they started, and
+    // what remains in the command's group or session.
+    cmd.pid = 0;
+    record_descendants(cmd);
+    for (const auto& d : leftovers_of_group(leader))
+      if (std::find(cmd.descendants_to_kill.begin(), cmd.descendants_to_kill.end(), d) == cmd.descendants_to_kill.end())
+        cmd.descendants_to_kill.push_back(d);
+    signal_recorded(cmd, SIGKILL);
   }
   if (WIFSIGNALED(status) && on_notice_) on_notice_(cmd, describe_wait_status(status) + "\n");
   cmd.have_prev_cpu = false;
@@ -313,6 +340,7 @@ void ProcessTable::update_usage() {
   prev_host_jiffies_ = host_now;
   for (auto& c : commands_) {
     if (c.pid <= 0) continue;
+    record_descendants(c);
     const auto s = read_proc_stats(c.pid);
     if (!s) continue;
     c.mem_vsize = s->vsize;

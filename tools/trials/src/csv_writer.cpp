@@ -30,6 +30,7 @@ void write_trials_csv(std::ostream& os, const std::vector<TrialRecord>& records)
         "time_to_grasp_s,total_time_s,final_error_mm,final_error_deg,min_joint_limit_margin_deg,final_state,"
         "sim_outcome,box_lift_mm,timed_out,harness_error,failure_category,failure_cause";
   for (const auto& s : kStageColumns) os << ",time_" << s << "_s";
+  os << ",holds,stale_commands,stale_vision_commands,stale_by_state,late_commands,watchdog_stops,real_time_factor";
   os << "\n";
   for (const auto& r : records) {
     const bool g = r.spec.override_gain;
@@ -44,6 +45,9 @@ void write_trials_csv(std::ostream& os, const std::vector<TrialRecord>& records)
        << (r.harness_error ? 1 : 0) << "," << csv_field(r.success ? "" : failure_category(r.failure_cause)) << ","
        << csv_field(r.failure_cause);
     for (const auto& s : kStageColumns) os << "," << csv_number(stage_seconds(r, s));
+    os << "," << r.holds << "," << r.stale_commands << "," << stale_in_vision_states(r) << ","
+       << csv_field(format_stale_by_state(r)) << "," << r.late_commands << "," << r.watchdog_stops << ","
+       << csv_number(r.real_time_factor);
     os << "\n";
   }
 }

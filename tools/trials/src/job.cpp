@@ -21,13 +21,18 @@ std::string job_lcm_url(int job, long pid) {
 }
 
 std::vector<ProcessCommand> job_process_commands(const std::string& bin_dir, const std::string& url,
-                                                 std::vector<std::string>* missing) {
-  const std::vector<ProcessCommand> wanted = {
-      {"vsgrasp-sim", {"vsgrasp-sim", "--lockstep", "--lcm-url", url}},
+                                                 std::vector<std::string>* missing, const JobNetwork& net) {
+  const bool link = net.link.enabled;
+  std::vector<ProcessCommand> wanted = {
+      {"vsgrasp-sim",
+       {"vsgrasp-sim", net.realtime || link ? "--realtime" : "--lockstep", "--lcm-url", link ? net.robot_url : url}},
       {"vsgrasp-hand-tracker", {"vsgrasp-hand-tracker", "--lcm-url", url, "--sim-time"}},
       {"vsgrasp-object-tracker", {"vsgrasp-object-tracker", "--lcm-url", url, "--sim-time"}},
       {"vsgrasp-servo", {"vsgrasp-servo", "--lcm-url", url, "--sim-time"}},
   };
+  if (link)
+    wanted.insert(wanted.begin() + 1,
+                  ProcessCommand{"vsgrasp-lcm-relay", relay_argv("vsgrasp-lcm-relay", net.robot_url, url, net.link)});
   std::vector<ProcessCommand> out;
   for (auto c : wanted) {
     const std::string path = find_binary(c.name, bin_dir);
@@ -99,7 +104,7 @@ bool Job::start_processes(std::string* why) {
   stop_processes();
   ::mkdir(config_.log_dir.c_str(), 0755);
   std::vector<std::string> missing;
-  const auto cmds = job_process_commands(config_.bin_dir, config_.url, &missing);
+  const auto cmds = job_process_commands(config_.bin_dir, config_.url, &missing, config_.network);
   if (!missing.empty()) {
     *why = "not found: " + missing.front();
     return false;
@@ -224,6 +229,7 @@ TrialRecord Job::run_trial(const TrialSpec& spec) {
 
   recorder_ = &rec;
   rec.start(sim_.utime);
+  rec.set_sim_baseline(sim_);
   node_->publish("SERVO_CONTROL", make_servo_control(servo_control_t::COMMAND_START, spec, sim_.utime));
   last_sim_wall_ = Clock::now();
   auto last_check = Clock::now();

@@ -89,6 +89,12 @@ void write_summary_json(std::ostream& os, const TrialsOptions& o, const std::vec
   os << "    \"timeout_per_trial_s\": " << json_number(o.timeout_per_trial) << ",\n";
   os << "    \"verdict_grace_s\": " << json_number(o.verdict_grace) << ",\n";
   os << "    \"keep_logs\": " << (o.keep_logs ? "true" : "false") << ",\n";
+  os << "    \"simulator\": " << json_string(o.realtime ? "realtime" : "lockstep") << ",\n";
+  os << "    \"relay\": " << (o.relay ? "true" : "false") << ",\n";
+  os << "    \"faults\": [";
+  for (std::size_t i = 0; i < o.faults.size(); ++i) os << (i ? ", " : "") << json_string(o.faults[i]);
+  os << "],\n";
+  os << "    \"fault_seed\": " << o.fault_seed << ",\n";
   os << "    \"success_criterion\": \"SIM_STATUS.grasp_outcome == OUTCOME_SUCCESS (box lifted 5 cm and held 2 s)\"\n";
   os << "  },\n";
   os << "  \"campaign\": {\"planned\": " << info.planned << ", \"completed\": " << info.completed

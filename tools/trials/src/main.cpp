@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> missing;
   job_process_commands(bin_dir, "udpm://239.255.76.67:7667?ttl=0", &missing);
   if (o.keep_logs && find_binary("lcm-logger", bin_dir).empty()) missing.push_back("lcm-logger");
+  if (o.relay && find_binary("vsgrasp-lcm-relay", bin_dir).empty()) missing.push_back("vsgrasp-lcm-relay");
   if (!missing.empty()) {
     std::string m;
     for (const auto& s : missing) m += " " + s;
@@ -157,6 +158,14 @@ int main(int argc, char** argv) {
     c.log_dir = (out / "logs" / ("job" + std::to_string(j))).string();
     c.trial_log_dir = (out / "logs").string();
     c.keep_logs = o.keep_logs;
+    c.network.realtime = o.realtime;
+    if (o.relay) {
+      c.network.robot_url = robot_lcm_url(j, static_cast<long>(::getpid()));
+      c.network.link.enabled = true;
+      c.network.link.faults = o.faults;
+      c.network.link.seed = static_cast<uint64_t>(o.fault_seed + j);
+      c.network.link.stats_json = c.log_dir + "/relay_stats.json";
+    }
     c.startup_timeout_s = o.startup_timeout;
     c.limits.timeout_s = o.timeout_per_trial;
     c.limits.verdict_grace_s = o.verdict_grace;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/trials/fault_link.hpp"
 
 namespace vsgrasp::trials {
 
@@ -88,6 +89,14 @@ ParseResult parse_trials_arguments(const std::vector<std::string>& args) {
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}))
       ->capture_default_str();
 
+  app.add_option("--fault", o.faults,
+                 "network fault between the simulator (robot side) and the trackers + servo (computer side), "
+                 "as vsgrasp-lcm-relay takes it: PATTERN:drop=P,delay=S,jitter=S,duplicate=P,reorder=P,gap=S "
+                 "(repeatable; implies --relay)");
+  app.add_flag("--relay", o.relay, "put vsgrasp-lcm-relay between the simulator and the rest, even without faults");
+  app.add_option("--fault-seed", o.fault_seed, "seed of the relay's fault decisions (job J uses it + J; default --seed)");
+  app.add_flag("--realtime", o.realtime, "the simulator in real time instead of lockstep (implied by --relay and --fault)");
+
   std::vector<std::string> store = {"vsgrasp-trials"};
   store.insert(store.end(), args.begin(), args.end());
   std::vector<const char*> argv;
@@ -126,6 +135,10 @@ ParseResult parse_trials_arguments(const std::vector<std::string>& args) {
     for (double v : o.sweep_linf)
       if (!(v > 0) || v > g.l0) return usage("--sweep-linf: every linf needs 0 < linf <= l0 (" + std::to_string(g.l0) + ")");
   }
+  if (const std::string bad = check_fault_specs(o.faults); !bad.empty()) return usage(bad);
+  if (!o.faults.empty()) o.relay = true;
+  if (o.relay) o.realtime = true;
+  if (!app.count("--fault-seed")) o.fault_seed = o.seed;
   if (!(o.timeout_per_trial > 0)) return usage("--timeout-per-trial must be positive");
   if (!(o.verdict_grace >= 0)) return usage("--verdict-grace must not be negative");
   if (!(o.startup_timeout > 0)) return usage("--startup-timeout must be positive");

@@ -6,6 +6,21 @@
 
 namespace vsgrasp::trials {
 
+int64_t stale_in_vision_states(const TrialRecord& r) {
+  int64_t n = 0;
+  for (const auto& [state, count] : r.stale_by_state)
+    for (const char* v : kVisionStates)
+      if (state == v) n += count;
+  return n;
+}
+
+std::string format_stale_by_state(const TrialRecord& r) {
+  std::string out;
+  for (const auto& [state, count] : r.stale_by_state)
+    out += (out.empty() ? "" : ";") + state + ":" + std::to_string(count);
+  return out;
+}
+
 double stage_seconds(const TrialRecord& r, const std::string& name) {
   for (const auto& s : r.stages)
     if (s.name == name) return s.seconds;

@@ -32,6 +32,13 @@ void TrialRecorder::start(int64_t sim_utime) {
   last_sim_ = sim_utime;
 }
 
+void TrialRecorder::set_sim_baseline(const sim_status_t& m) {
+  have_baseline_ = true;
+  base_stale_ = m.stale_commands;
+  base_late_ = m.late_commands;
+  base_watchdog_ = m.watchdog_stops;
+}
+
 double TrialRecorder::since_start(int64_t utime) const {
   const int64_t t0 = servo_started_ ? start_utime_ : start_sim_;
   return static_cast<double>(utime - t0) * 1e-6;
@@ -51,9 +58,15 @@ void TrialRecorder::close_stage(int64_t utime) {
 
 void TrialRecorder::on_servo_status(const servo_status_t& m) {
   if (phase_ != Phase::Running && phase_ != Phase::AwaitingVerdict) return;
+  if (servo_started_ && m.boot_utime != boot_utime_) {
+    // Another run of the servo (respawned, in IDLE): this trial cannot go on.
+    finish(std::max(last_sim_, last_servo_), "servo restarted during " + state_name_);
+    return;
+  }
   if (!servo_started_) {
     if (m.state == S::STATE_IDLE) return;  // from before START
     servo_started_ = true;
+    boot_utime_ = m.boot_utime;
     start_utime_ = m.utime;
     state_ = m.state;
     state_name_ = m.state_name;
@@ -61,6 +74,7 @@ void TrialRecorder::on_servo_status(const servo_status_t& m) {
     stage_open_ = !terminal(m.state);
     if (stage_open_) record_.stages.push_back({state_name_, 0.0});
   } else if (m.state != state_) {
+    if (m.state == S::STATE_HOLD) ++record_.holds;
     close_stage(m.utime);
     state_ = m.state;
     state_name_ = m.state_name;
@@ -117,6 +131,33 @@ void TrialRecorder::on_servo_status(const servo_status_t& m) {
 void TrialRecorder::on_sim_status(const sim_status_t& m) {
   if (phase_ != Phase::Running && phase_ != Phase::AwaitingVerdict) return;
   last_sim_ = std::max(last_sim_, m.utime);
+  // A restarted simulator starts its counters again: so does the baseline.
+  if (!have_baseline_ || m.stale_commands < base_stale_ || m.late_commands < base_late_ ||
+      m.watchdog_stops < base_watchdog_) {
+    const TrialRecord kept = record_;
+    set_sim_baseline(m);
+    base_stale_ -= kept.stale_commands;
+    base_late_ -= kept.late_commands;
+    base_watchdog_ -= kept.watchdog_stops;
+  }
+  const int64_t stale = m.stale_commands - base_stale_;
+  if (stale > record_.stale_commands) {
+    const std::string state = servo_started_ ? state_name_ : std::string("IDLE");
+    auto it = std::find_if(record_.stale_by_state.begin(), record_.stale_by_state.end(),
+                           [&](const auto& e) { return e.first == state; });
+    if (it == record_.stale_by_state.end()) record_.stale_by_state.emplace_back(state, 0);
+    it = std::find_if(record_.stale_by_state.begin(), record_.stale_by_state.end(),
+                      [&](const auto& e) { return e.first == state; });
+    it->second += stale - record_.stale_commands;
+  }
+  record_.stale_commands = stale;
+  record_.late_commands = m.late_commands - base_late_;
+  record_.watchdog_stops = m.watchdog_stops - base_watchdog_;
+  if (std::isfinite(m.real_time_factor) && m.real_time_factor > 0) {
+    rtf_sum_ += m.real_time_factor;
+    ++rtf_n_;
+    record_.real_time_factor = rtf_sum_ / rtf_n_;
+  }
   record_.sim_outcome = m.grasp_outcome;
   record_.box_lift = m.box_lift;
   if (m.grasp_outcome == sim_status_t::OUTCOME_SUCCESS) {

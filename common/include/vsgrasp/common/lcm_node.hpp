@@ -1,10 +1,12 @@
 #pragma once
 // Typed publish/subscribe on top of lcm::LCM.
 //
-// Every subscription decodes into the generated type itself so that a buffer
-// that is truncated, of another type (fingerprint mismatch) or longer than the
-// type it claims to be is counted and logged, never handed to the handler and
-// never fatal. A handler that throws is counted and logged too.
+// Every subscription decodes through decode_checked<Msg> (checked_decode.hpp):
+// a buffer over its type's cap, with a bad count, truncated, of another type,
+// with trailing bytes or breaking a per-type rule is counted per channel and
+// by kind, logged with the reason, never handed to the handler and never
+// fatal. A handler that throws is counted and logged too. Nothing on the
+// receive path lets an exception out into LCM's C dispatch.
 #include <lcm/lcm-cpp.hpp>
 
 #include <cstdint>
@@ -14,6 +16,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "vsgrasp/common/checked_decode.hpp"
 
 namespace vsgrasp {
 
@@ -36,12 +40,21 @@ struct MessageInfo {
 };
 
 struct ChannelStats {
-  uint64_t received = 0;       // buffers seen on the channel
-  uint64_t delivered = 0;      // decoded and handed to the handler
-  uint64_t decode_errors = 0;  // truncated, corrupt or another type
-  uint64_t size_errors = 0;    // decoded, but the buffer had trailing bytes
-  uint64_t handler_errors = 0; // the handler threw
-  uint64_t rejected() const { return decode_errors + size_errors + handler_errors; }
+  uint64_t received = 0;   // buffers seen on the channel
+  uint64_t delivered = 0;  // decoded and handed to the handler
+  // Refused by decode_checked, one counter per DecodeOutcome kind:
+  uint64_t too_large = 0;       // over the type's buffer cap
+  uint64_t bad_count = 0;       // a count or string length negative or over its cap
+  uint64_t truncated = 0;       // the buffer ends before the message
+  uint64_t wrong_type = 0;      // another type's fingerprint
+  uint64_t trailing_bytes = 0;  // bytes after the message
+  uint64_t invalid = 0;         // a per-type rule, a string without its NUL, decode threw
+  uint64_t handler_errors = 0;  // the handler threw
+  std::string last_refusal;     // why the last refused buffer was refused
+  uint64_t decode_rejected() const {
+    return too_large + bad_count + truncated + wrong_type + trailing_bytes + invalid;
+  }
+  uint64_t rejected() const { return decode_rejected() + handler_errors; }
 };
 
 class LcmError : public std::runtime_error {
@@ -53,6 +66,7 @@ class LcmNode {
  public:
   // Throws LcmError if the URL cannot be opened. "" means default_lcm_url().
   explicit LcmNode(const std::string& url = "");
+  // Logs input_summary() when a buffer was refused.
   ~LcmNode();
   LcmNode(const LcmNode&) = delete;
   LcmNode& operator=(const LcmNode&) = delete;
@@ -93,6 +107,9 @@ class LcmNode {
   ChannelStats stats(const std::string& channel) const;
   std::map<std::string, ChannelStats> all_stats() const { return stats_; }
   uint64_t total_rejected() const;
+  // One line per channel that refused something: "LCM input CH: N received,
+  // M delivered, K rejected (too_large a, bad_count b, ...)".
+  std::vector<std::string> input_summary() const;
 
   lcm::LCM& raw() { return *lcm_; }
 
@@ -101,8 +118,8 @@ class LcmNode {
     SubscriptionBase(LcmNode* n, std::string ch) : node(n), channel(std::move(ch)) {}
     virtual ~SubscriptionBase() = default;
     void on_buffer(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
-    // Returns bytes consumed (<0 on failure) and calls the handler on success.
-    virtual int decode(const void* data, uint32_t size) = 0;
+    // decode_checked into `msg`; deliver() hands it to the handler.
+    virtual DecodeOutcome decode(const void* data, std::size_t size) = 0;
     virtual void deliver(const MessageInfo& info) = 0;
     LcmNode* node;
     std::string channel;
@@ -111,19 +128,16 @@ class LcmNode {
   struct TypedSubscription : SubscriptionBase {
     TypedSubscription(LcmNode* n, std::string ch, Handler<Msg> h)
         : SubscriptionBase(n, std::move(ch)), handler(std::move(h)) {}
-    int decode(const void* data, uint32_t size) override {
-      // lcm-gen's decode does not shrink a variable array to a count of 0, so a
-      // reused message would keep the previous message's elements: start clean.
-      msg = Msg();
-      return msg.decode(data, 0, static_cast<int>(size));
-    }
+    // decode_checked decodes into a fresh message (lcm-gen's decode does not
+    // shrink a variable array to a count of 0) and moves it here only on Ok.
+    DecodeOutcome decode(const void* data, std::size_t size) override { return decode_checked<Msg>(data, size, &msg); }
     void deliver(const MessageInfo& info) override { handler(msg, info); }
     Handler<Msg> handler;
     Msg msg;
   };
 
   bool publish_failed(const std::string& channel, const char* why);
-  void note_rejection(const std::string& channel, const char* what, const std::string& detail);
+  void note_rejection(const std::string& channel, ChannelStats& s, const char* what, const std::string& detail);
 
   std::string url_;
   std::unique_ptr<lcm::LCM> lcm_;

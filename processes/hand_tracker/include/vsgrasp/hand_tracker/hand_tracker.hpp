@@ -22,7 +22,26 @@ namespace vsgrasp::hand {
 struct HandTrackerParams {
   std::string detector = "roundel";
   double max_reprojection_px = 2.0;  // above: LOST
-  int max_candidates = 7;            // best candidates tried in identification
+  int max_candidates = 12;           // best candidates tried in identification
+  // Planar pose ambiguity: both solutions of the 4-point plane pose, chosen
+  // by reprojection margin and by continuity with the last pose; false: one
+  // vpPose solution, the smaller residual (the tracker before issue 11).
+  bool resolve_ambiguity = true;
+  // Without a trusted last pose, the better branch's residual must be this
+  // many times below the other's to be published.
+  double ambiguity_ratio = 3.0;
+  // Residuals are compared from this floor up (the centres' own noise, px).
+  double residual_floor_px = 0.03;
+  // Two branches closer than this are the same pose for the servo.
+  double harmless_separation_deg = 4.0;
+  // The best marker ordering's residual must be this many times below the
+  // next candidate's (one giving another pose); 0: no margin.
+  double min_order_margin = 3.0;
+  // A new identification (no last pose) needs a residual this small.
+  double max_identification_px = 1.0;
+  // Each roundel's ellipse must have the size the pose predicts for it:
+  // |measured - predicted| semi-axis within this fraction + 1.5 px.
+  double ellipse_tolerance = 0.3;
 };
 
 class HandTracker {
@@ -49,6 +68,12 @@ class HandTracker {
   bool identify_from_last(const PlateObservation& obs, std::vector<cv::Point2d>& ordered, PoseResult& pose);
   std::vector<cv::Point2d> ring_bias(const vpHomogeneousMatrix& cMm) const;
   bool identify_full(const PlateObservation& obs, std::vector<cv::Point2d>& ordered, PoseResult& pose);
+  // The pose of identified points: both planar branches and the choice
+  // between them (or the single vpPose solution without resolve_ambiguity).
+  bool solve(const std::vector<cv::Point2d>& ordered, PoseResult& pose, bool use_last);
+  bool choose(const PlanarSolutions& both, PoseResult& pose);
+  // Whether the markers' ellipses (roundel detector) have the sizes cMm predicts.
+  bool ellipses_agree(const PlateObservation& obs, const std::vector<cv::Point2d>& ordered, const vpHomogeneousMatrix& cMm);
 
   HandPlateLayout layout_;
   HandTrackerParams params_;
@@ -60,6 +85,7 @@ class HandTracker {
   std::optional<vpHomogeneousMatrix> last_pose_;
   std::vector<cv::Point2d> last_centres_;
   vpHomogeneousMatrix mMh_;
+  std::string why_;  // why the last solve or identification failed
 };
 
 }  // namespace vsgrasp::hand

@@ -32,6 +32,13 @@ GraspOffset load_grasp_offset(const std::string& path);
 // Writes atomically (temporary file + rename); throws std::runtime_error.
 void save_grasp_offset(const GraspOffset& g, const std::string& path);
 
+// A teach order names its file over the network, so the name is confined:
+// "" if `name` is a bare file name (letters, digits, '_', '-', '.'; no '/',
+// not starting with '.', at most 64 characters) ending in ".yaml", else why not.
+std::string teach_file_problem(const std::string& name);
+// Where a teach with that (checked) name writes: beside `configured_file`.
+std::string teach_path(const std::string& configured_file, const std::string& name);
+
 // The pose's (t, theta u) as written in the file, and back.
 vpHomogeneousMatrix pose_from_t_thetau(const double t[3], const double tu[3]);
 

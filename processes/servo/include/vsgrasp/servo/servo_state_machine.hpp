@@ -61,11 +61,20 @@ class ServoStateMachine {
   ~ServoStateMachine();
 
   // Inputs: "" when accepted, else the reason (the message is refused whole
-  // and counted). `now` is the servo's clock (sim or wall, us).
+  // and counted). `now` is the servo's clock (sim or wall, us); an input
+  // stamped more than kFutureBound after a known `now` is refused. The
+  // caller checks every utime against its Clock before it calls these.
+  static constexpr int64_t kFutureBound = 1000000;  // us
   std::string on_object_pose(const tracked_pose_t& m, int64_t now);
   std::string on_hand_pose(const tracked_pose_t& m, int64_t now);
-  std::string on_robot_state(const joint_state_t& m);
+  std::string on_robot_state(const joint_state_t& m, int64_t now);
+  // A TEACH's teach_file must be "" (the configured grasp_offset_file) or a
+  // bare file name ending in .yaml: it is written beside grasp_offset_file,
+  // never anywhere a message names.
   std::string on_control(const servo_control_t& m, int64_t now);
+  // The clock went back (the simulator or the robot restarted): every input
+  // is forgotten and a running grasp fails, since the world it knew is gone.
+  void on_clock_restart(int64_t now);
 
   // One control cycle for the image `source_utime` at time `now`.
   ServoCycle step(int64_t now, int64_t source_utime);

@@ -37,6 +37,7 @@ struct SimulatorOptions {
   CameraSpec camera_spec;       // Pepper's bottom camera by default (see pepper_camera())
   WorldOptions world;
   double watchdog = 0.2;        // s
+  double stale_bound = kDefaultStaleBound;  // s: a moving command computed from an older image is counted stale
   int64_t start_utime = 1000000;
 };
 
@@ -94,6 +95,9 @@ class Simulator {
   const std::vector<std::string>& reported_joints() const { return reported_; }
   uint64_t rejected_commands() const;
   uint64_t watchdog_stops() const;
+  // Arm, head and base commands refused as late / counted as stale (command_gate.hpp).
+  uint64_t late_commands() const;
+  uint64_t stale_commands() const;
   sim_status_t status() const;
   sim_truth_t truth() const;
   joint_state_t robot_state();

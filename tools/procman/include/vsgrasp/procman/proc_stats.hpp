@@ -20,6 +20,8 @@ struct ProcStats {
   int64_t rss = 0;           // bytes
   pid_t ppid = 0;
   pid_t pgid = 0;
+  pid_t sid = 0;             // session
+  uint64_t start_time = 0;   // clock ticks after boot (with the pid: which process)
 };
 
 std::optional<HostStats> read_host_stats();
@@ -27,10 +29,6 @@ std::optional<ProcStats> read_proc_stats(pid_t pid);
 
 // CPU share of `now - before` over the host's elapsed jiffies, in [0, 1].
 float cpu_share(uint64_t used_jiffies, uint64_t elapsed_jiffies);
-
-// Every process whose parent chain reaches `pid` (not pid itself).
-std::vector<pid_t> descendants_of(pid_t pid);
-// Every process in process group `pgid`.
-std::vector<pid_t> members_of_group(pid_t pgid);
+// (Process trees and signalling a process safely: process_identity.hpp.)
 
 }  // namespace vsgrasp::procman

@@ -5,6 +5,15 @@
 // stops them with their stop signal then SIGKILL, kills their whole tree,
 // and measures their CPU and memory from /proc.
 //
+// The tree: the command's process group (its pid; safe while the command is
+// not reaped, for its pid and so its group number cannot be reused before),
+// plus every descendant seen while it ran (recorded once a second and at
+// every signal, with its start time: a descendant that escaped into a
+// session of its own and was re-parented is still killed). A recorded pid is
+// signalled only while it names the same process (pid and start time, through
+// a pidfd); one that now names another process is left alone and counted
+// (reused_pids).
+//
 // Single-threaded: call poll() often (it never blocks longer than asked).
 #include <sys/types.h>
 
@@ -13,6 +22,8 @@
 #include <list>
 #include <string>
 #include <vector>
+
+#include "vsgrasp/procman/process_identity.hpp"
 
 namespace vsgrasp::procman {
 
@@ -32,6 +43,7 @@ struct ManagedCommand {
 
   // state
   pid_t pid = 0;               // 0 when not running; also its process group
+  uint64_t start_time = 0;     // of pid (/proc start time)
   int32_t actual_runid = 0;
   int exit_status = 0;         // raw waitpid() status of the last run
   bool should_be_stopped = false;
@@ -43,7 +55,8 @@ struct ManagedCommand {
   double first_kill_s = -1;    // >= 0: stop_signal was sent then
   bool sigkill_sent = false;
   int out_fd = -1;             // pty master
-  std::vector<pid_t> descendants_to_kill;
+  std::vector<ProcessIdentity> descendants_to_kill;  // seen while it ran
+  int64_t reused_pids = 0;  // recorded pids that came to name another process: never signalled
 
   // usage (update_usage())
   float cpu_usage = 0;
@@ -100,8 +113,12 @@ class ProcessTable {
   std::vector<int> fds() const;
   void service(const std::vector<int>& readable_fds);
 
-  // Reads /proc: every command's CPU share since the last call, vsize, rss.
+  // Reads /proc: every command's CPU share since the last call, vsize, rss;
+  // and records the descendants of every running command.
   void update_usage();
+  // Records the command's current descendants (pid and start time); forgets
+  // recorded ones that have gone.
+  void record_descendants(ManagedCommand& cmd);
 
   // Time base (seconds, steady clock); tests may look at it.
   static double now_s();
@@ -111,6 +128,7 @@ class ProcessTable {
   void reap();
   void timers();
   void signal_tree(ManagedCommand& cmd, int sig);
+  void signal_recorded(ManagedCommand& cmd, int sig);
   void ended(ManagedCommand& cmd, int status);
   void close_output(ManagedCommand& cmd);
 

@@ -19,6 +19,7 @@
 #include "vsgrasp/sim_control_t.hpp"
 #include "vsgrasp/sim_status_t.hpp"
 #include "vsgrasp/trials/child_process.hpp"
+#include "vsgrasp/trials/fault_link.hpp"
 #include "vsgrasp/trials/trial_recorder.hpp"
 
 namespace vsgrasp::trials {
@@ -30,11 +31,21 @@ struct ProcessCommand {
   std::string name;
   std::vector<std::string> argv;
 };
-// vsgrasp-sim --lockstep, both trackers and the servo on `url`, all on sim
-// time. Binaries are looked up with find_binary(name, bin_dir); the names
-// not found are appended to *missing.
+// How a job's processes are connected: by default one URL and the simulator
+// in lockstep; realtime, and with a link the simulator on its own robot URL
+// behind vsgrasp-lcm-relay (fault_link.hpp).
+struct JobNetwork {
+  bool realtime = false;
+  std::string robot_url;  // with link.enabled
+  FaultLink link;
+};
+
+// vsgrasp-sim --lockstep (or --realtime), both trackers and the servo on
+// `url`, all on sim time; with a link the simulator on net.robot_url and the
+// relay after it. Binaries are looked up with find_binary(name, bin_dir); the
+// names not found are appended to *missing.
 std::vector<ProcessCommand> job_process_commands(const std::string& bin_dir, const std::string& url,
-                                                 std::vector<std::string>* missing);
+                                                 std::vector<std::string>* missing, const JobNetwork& net = {});
 // lcm-logger --lcm-url=URL -f FILE (it takes --lcm-url= but not -l URL).
 ProcessCommand logger_command(const std::string& lcm_logger, const std::string& url, const std::string& file);
 
@@ -51,6 +62,7 @@ struct JobConfig {
   std::string log_dir;        // OUT/logs/job<J>: the children's logs
   std::string trial_log_dir;  // OUT/logs: trial<K>.lcmlog with keep_logs
   bool keep_logs = false;
+  JobNetwork network;         // realtime / relay with faults
   double startup_timeout_s = 120;
   double silence_timeout_s = 30;  // wall s without SIM_STATUS during a trial
   RecorderLimits limits;

@@ -41,6 +41,12 @@ struct TrialsOptions {
   std::string bin_dir;                       // "" = next to this executable, then $PATH
   std::string lcm_url;                       // TRIAL_RESULT is also published here
   std::string log_level = "info";
+  // Network faults (fault_link.hpp): the relay between the simulator and the
+  // rest, the simulator in real time.
+  std::vector<std::string> faults;           // --fault SPEC (repeatable)
+  bool relay = false;                        // --relay (also implied by --fault)
+  long long fault_seed = 0;                  // --fault-seed (default: --seed)
+  bool realtime = false;                     // --realtime (implied by --relay / --fault)
 };
 
 // Trials in the whole campaign (main mode, compared open loop, sweep).

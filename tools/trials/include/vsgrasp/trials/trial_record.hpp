@@ -47,8 +47,28 @@ struct TrialRecord {
   std::string failure_cause;    // "" on success
   bool timed_out = false;
   bool harness_error = false;   // the trial could not be run properly (process died, no answer)
+  // From SIM_STATUS, counted by the simulator's command gates over the trial
+  // (command_gate.hpp): moving commands computed from an image older than the
+  // stale bound (must be 0), commands refused as older than the watchdog on
+  // arrival, watchdog stops. Mean real-time factor (realtime runs: < 1 means
+  // the machine could not keep up).
+  int64_t stale_commands = 0, late_commands = 0, watchdog_stops = 0;
+  double real_time_factor = kNaN;
+  int holds = 0;                // entries into HOLD (the time is stage_seconds(r, "HOLD"))
+  // stale_commands by the servo state of the last SERVO_STATUS before the
+  // SIM_STATUS that counted them (exact within a state, +-1 cycle at a
+  // transition). Only the states that act on vision (kVisionStates) must
+  // never have any: ACQUIRE's head sweep, GRASP and LIFT move without it.
+  std::vector<std::pair<std::string, int64_t>> stale_by_state;
   std::vector<CycleSample> cycles;
 };
+
+// The servo states whose commands are computed from the trackers' poses.
+constexpr std::array<const char*, 3> kVisionStates = {"BASE_APPROACH", "ARM_PREPARE", "ARM_SERVO"};
+// stale_commands counted in kVisionStates.
+int64_t stale_in_vision_states(const TrialRecord& r);
+// "ACQUIRE:3;LIFT:1" ("" when none).
+std::string format_stale_by_state(const TrialRecord& r);
 
 // Seconds spent in the state `name` (0 if never visited).
 double stage_seconds(const TrialRecord& r, const std::string& name);

@@ -12,7 +12,8 @@
 //    (at any time). After the servo's DONE the simulator gets `verdict_grace`
 //    sim seconds to say SUCCESS. FAILED / STOPPED end the trial with the
 //    servo's failure_reason; KNOCKED / DROPPED end it at once; so does
-//    `timeout` sim seconds (SIM_STATUS.utime) after START.
+//    `timeout` sim seconds (SIM_STATUS.utime) after START, and a status of
+//    another servo run (boot_utime changed: "servo restarted during STATE").
 #include <cstdint>
 #include <string>
 
@@ -34,6 +35,9 @@ class TrialRecorder {
   TrialRecorder(TrialSpec spec, RecorderLimits limits);
 
   void start(int64_t sim_utime);
+  // The simulator's counters at START: the record keeps what the trial added
+  // (without it, the first SIM_STATUS after START is the baseline).
+  void set_sim_baseline(const sim_status_t& m);
   void on_servo_status(const servo_status_t& m);
   void on_sim_status(const sim_status_t& m);
   // Ends the trial because the harness failed (a process died, silence...).
@@ -54,11 +58,16 @@ class TrialRecorder {
   int64_t start_sim_ = 0;        // START sent
   int64_t start_utime_ = 0;      // first non-IDLE status (0 before)
   int64_t last_sim_ = 0, last_servo_ = 0;
+  int64_t boot_utime_ = 0;       // SERVO_STATUS.boot_utime of the run that took START
   int64_t verdict_deadline_ = 0, terminal_utime_ = 0;
   bool servo_started_ = false, stage_open_ = false;
   int8_t state_ = 0;
   std::string state_name_;
   int64_t state_entry_ = 0;
+  bool have_baseline_ = false;
+  int64_t base_stale_ = 0, base_late_ = 0, base_watchdog_ = 0;
+  double rtf_sum_ = 0;
+  int rtf_n_ = 0;
 };
 
 }  // namespace vsgrasp::trials

@@ -1,0 +1,5 @@
+oMh: {t: [0, 0, 0.07], thetau: [0, 0, 3.14159]}
+cMdBox: {t: [0, 0, 0.4], thetau: [0, 0, 0]}
+head: {HeadYaw: 0, HeadPitch: 0}
+symmetry_order: 4
+taught: "a \\ b: c"

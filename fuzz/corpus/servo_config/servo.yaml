@@ -1,0 +1,10 @@
+# vsgrasp-servo settings: every key is optional (the defaults are in
+# processes/servo/include/vsgrasp/servo/servo_config.hpp and listed in
+# processes/README.md). Gains: [l0, linf, l0'] of vpAdaptiveGain.
+mode: pbvs
+base_gain: [0.6, 0.07, 3.0]     # reference code's base task
+arm_gain: [0.6, 0.1, 3.0]       # reference code's arm task
+stale_bound: 0.2                 # s
+hold_timeout: 10.0               # s
+arm_tolerance_translation: 0.001 # m
+arm_tolerance_rotation: 0.0175   # rad

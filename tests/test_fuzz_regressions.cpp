@@ -1,0 +1,127 @@
+// Every input that once broke a loader's contract under the fuzzer
+// (tests/data/fuzz_regressions/<surface>/, see its README.md), and the seed
+// corpus of every fuzz target (fuzz/corpus/<surface>/), replayed through the
+// same checks the fuzz targets run (fuzz/checks): each input gives a value
+// or the loader's documented error, nothing else.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "input_checks.hpp"
+#include "vsgrasp/common/calibration_file.hpp"
+#include "vsgrasp/common/cao_file.hpp"
+#include "vsgrasp/common/hand_plate_layout.hpp"
+#include "vsgrasp/object_tracker/model_files.hpp"
+#include "vsgrasp/procman/config.hpp"
+#include "vsgrasp/robot_model/robot_model.hpp"
+#include "vsgrasp/servo/grasp_offset.hpp"
+#include "vsgrasp/servo/servo_config.hpp"
+
+namespace fs = std::filesystem;
+using vsgrasp::fuzz::ContractViolation;
+using vsgrasp::fuzz::find_input_surface;
+using vsgrasp::fuzz::input_surfaces;
+
+namespace {
+
+std::vector<fs::path> files_in(const fs::path& dir) {
+  std::vector<fs::path> out;
+  if (!fs::is_directory(dir)) return out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file()) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::uint8_t> read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Replays every file of dir through the surface's check; returns how many.
+std::size_t replay(const std::string& surface_name, const fs::path& dir) {
+  const auto* surface = find_input_surface(surface_name);
+  EXPECT_NE(surface, nullptr) << "no input surface named after the folder " << dir;
+  if (!surface) return 0;
+  std::size_t n = 0;
+  for (const fs::path& file : files_in(dir)) {
+    const auto bytes = read_bytes(file);
+    try {
+      surface->check(bytes.data(), bytes.size());
+    } catch (const ContractViolation& e) {
+      ADD_FAILURE() << file << ": " << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << file << ": the check itself failed: " << e.what();
+    }
+    ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST(FuzzRegressions, EveryRecordedInputKeepsItsLoadersContract) {
+  const fs::path root = VSGRASP_FUZZ_REGRESSIONS_DIR;
+  ASSERT_TRUE(fs::is_directory(root)) << root;
+  std::size_t total = 0;
+  for (const auto& e : fs::directory_iterator(root))
+    if (e.is_directory()) total += replay(e.path().filename().string(), e.path());
+  RecordProperty("inputs", static_cast<int>(total));
+}
+
+TEST(FuzzRegressions, EverySeedOfEveryTargetKeepsItsLoadersContract) {
+  const fs::path root = VSGRASP_FUZZ_CORPUS_DIR;
+  for (const auto& s : input_surfaces()) {
+    const std::size_t n = replay(s.name, root / s.name);
+    EXPECT_GT(n, 0u) << "no seed corpus for " << s.name << " in " << (root / s.name);
+  }
+}
+
+// The shipped files are values, not errors: the contracts above would also
+// hold for loaders that refused everything.
+TEST(FuzzRegressions, ShippedFilesLoad) {
+  const fs::path src = fs::path(VSGRASP_FUZZ_CORPUS_DIR).parent_path().parent_path();
+  const std::string models = (src / "models").string();
+  EXPECT_NO_THROW(vsgrasp::RobotModel::load(models + "/pepper.urdf"));
+  EXPECT_NO_THROW(vsgrasp::read_cao_file(models + "/box.cao", false));
+  EXPECT_EQ(vsgrasp::object::check_init_file(models + "/box.init"), 4);
+  EXPECT_NO_THROW(vsgrasp::load_hand_plate_layout(models + "/hand_plate.yaml"));
+  EXPECT_NO_THROW(vsgrasp::servo::load_grasp_offset(models + "/grasp_offset.yaml"));
+  EXPECT_NO_THROW(vsgrasp::servo::load_servo_config((src / "processes/servo/servo.yaml").string()));
+  EXPECT_NO_THROW(vsgrasp::load_calibration(models + "/camera_bottom.yaml"));
+  const vsgrasp::procman::EnvLookup env = [](const std::string&) { return std::optional<std::string>("x"); };
+  EXPECT_NO_THROW(vsgrasp::procman::check_scripts(vsgrasp::procman::load_config((src / "procman.cfg").string(), env)));
+}
+
+// Inputs too large for the data folder, made here.
+TEST(FuzzRegressions, DeeplyNestedProcmanGroupsAreRefusedNotAStackOverflow) {
+  std::string text;
+  for (int i = 0; i < 20000; ++i) text += "group \"g\" {";
+  text += "cmd \"x\" { exec = \"true\"; }";
+  for (int i = 0; i < 20000; ++i) text += "}";
+  const auto* surface = find_input_surface("procman_config");
+  ASSERT_NE(surface, nullptr);
+  EXPECT_NO_THROW(surface->check(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+  try {
+    vsgrasp::procman::parse_config(text, "deep.cfg");
+    ADD_FAILURE() << "20000 nested groups accepted";
+  } catch (const vsgrasp::procman::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("nested more than"), std::string::npos) << e.what();
+  }
+}
+
+// strtol's range, not atoi's wrap-around: 2^32 + 15 is not SIGTERM.
+TEST(FuzzRegressions, ProcmanNumbersOutOfRangeAreRefusedNotWrapped) {
+  EXPECT_THROW(vsgrasp::procman::parse_config("cmd \"x\" { exec = \"a\"; stop_signal = 4294967311; }"),
+               vsgrasp::procman::ConfigError);
+  EXPECT_THROW(vsgrasp::procman::parse_config("script \"s\" { wait ms 4294967296; }"), vsgrasp::procman::ConfigError);
+  const auto c = vsgrasp::procman::parse_config("cmd \"x\" { exec = \"a\"; stop_signal = 15; stop_time_allowed = 2.5; }");
+  ASSERT_EQ(c.commands.size(), 1u);
+  EXPECT_EQ(c.commands[0].stop_signal, 15);
+  EXPECT_DOUBLE_EQ(c.commands[0].stop_time_allowed, 2.5);
+}

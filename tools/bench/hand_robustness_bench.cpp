@@ -1,0 +1,338 @@
+// vsgrasp-hand-robustness-bench: does the hand tracker ever publish a wrong
+// pose as TRACKING? (./vsgrasp bench hand-robust)
+//
+// Renders of the plate by this benchmark's own renderer (plate_renderer.hpp,
+// not the simulator's): random poses at 0.2-0.6 m, tilt 0-60 deg from the
+// line of sight (uniform in angle), any roll, the plate centre anywhere in
+// the image, the real intrinsics and plumb-bob distortion of
+// models/camera_bottom.yaml, clutter, occluders, motion blur, defocus,
+// exposure and noise. Two sets: single frames (a fresh tracker each frame,
+// no history) and smooth sequences whose tilt passes near zero (the tracker
+// keeps its history). Each frame goes through two trackers: "before", the
+// pose and identification of the tracker as it was (one vpPose solution, the
+// best residual; no identification margin), and "after", today's defaults.
+// Counted: detection in the working range (0.2-0.6 m, every roundel wholly
+// in view and not occluded) and wrong poses published as TRACKING (the hand
+// frame cMh more than 1 cm or 5 deg from the truth). JSON on stdout;
+// --report-md FILE writes the Markdown fragment of docs/reliability.md.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "plate_renderer.hpp"
+#include "vsgrasp/common/calibration_file.hpp"
+#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/hand_tracker/hand_tracker.hpp"
+
+using namespace vsgrasp;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180;
+
+struct Outcome {
+  bool tracking = false;
+  double err_mm = 0, err_deg = 0;
+  std::string reason, raw;
+  long us = 0;
+};
+
+struct Frame {
+  bool working = false;
+  double distance = 0, tilt_deg = 0;
+  int sequence = -1, index = 0;
+  Outcome before, after;
+};
+
+std::string reason_class(const std::string& r) {
+  // Numbers out: "3 of 4 roundels found (threshold 128)" -> "# of # roundels found (threshold #)".
+  std::string out;
+  bool in_num = false;
+  for (char c : r) {
+    const bool num = std::isdigit(static_cast<unsigned char>(c)) || ((c == '.' || c == '-') && in_num);
+    if (num) {
+      if (!in_num) out += '#';
+      in_num = true;
+    } else {
+      in_num = false;
+      out += c;
+    }
+  }
+  return out;
+}
+
+Outcome judge(const tracked_pose_t& m, const vpHomogeneousMatrix& true_cMh) {
+  Outcome o;
+  o.tracking = m.status == tracked_pose_t::STATUS_TRACKING;
+  o.reason = o.tracking ? "" : reason_class(m.reason);
+  o.raw = m.reason;
+  o.us = static_cast<long>(m.processing_us);
+  if (o.tracking) {
+    const vpHomogeneousMatrix est = to_vp(m.pose);
+    o.err_mm = 1000 * translation_distance(est, true_cMh);
+    o.err_deg = rotation_distance(est, true_cMh) / kDeg;
+  }
+  return o;
+}
+
+bool wrong(const Outcome& o) { return o.tracking && (o.err_mm > 10 || o.err_deg > 5); }
+
+double pct(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)))];
+}
+
+struct Summary {
+  long frames = 0, working = 0, working_detected = 0, tracking = 0, wrong = 0;
+  std::vector<double> err_mm, err_deg, us;
+  std::map<std::string, long> lost;
+  std::vector<const Frame*> wrong_frames;
+};
+
+Summary summarise(const std::vector<Frame>& frames, bool after) {
+  Summary s;
+  for (const Frame& f : frames) {
+    const Outcome& o = after ? f.after : f.before;
+    ++s.frames;
+    s.us.push_back(static_cast<double>(o.us));
+    if (f.working) ++s.working;
+    if (o.tracking) {
+      ++s.tracking;
+      if (f.working) ++s.working_detected;
+      if (wrong(o)) {
+        ++s.wrong;
+        s.wrong_frames.push_back(&f);
+      } else if (f.working) {
+        s.err_mm.push_back(o.err_mm);
+        s.err_deg.push_back(o.err_deg);
+      }
+    } else {
+      ++s.lost[o.reason];
+    }
+  }
+  return s;
+}
+
+std::string json_summary(const Summary& s, bool after) {
+  std::ostringstream o;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "{\"frames\": %ld, \"working_range_frames\": %ld, \"working_range_detected\": %ld, "
+                "\"working_range_detection_rate\": %.4f, \"tracking\": %ld, \"wrong_as_tracking\": %ld, "
+                "\"wrong_per_1000_frames\": %.3f, "
+                "\"position_error_mm\": {\"median\": %.3f, \"p95\": %.3f, \"max\": %.3f}, "
+                "\"orientation_error_deg\": {\"median\": %.3f, \"p95\": %.3f, \"max\": %.3f}, "
+                "\"time_us\": {\"median\": %.0f, \"p99\": %.0f}, \"lost\": {",
+                s.frames, s.working, s.working_detected, s.working ? double(s.working_detected) / s.working : 0.0, s.tracking,
+                s.wrong, s.frames ? 1000.0 * s.wrong / s.frames : 0.0, pct(s.err_mm, 0.5), pct(s.err_mm, 0.95), pct(s.err_mm, 1),
+                pct(s.err_deg, 0.5), pct(s.err_deg, 0.95), pct(s.err_deg, 1), pct(s.us, 0.5), pct(s.us, 0.99));
+  o << buf;
+  std::vector<std::pair<long, std::string>> lost;
+  for (const auto& [k, n] : s.lost) lost.emplace_back(n, k);
+  std::sort(lost.rbegin(), lost.rend());
+  for (std::size_t i = 0; i < lost.size() && i < 8; ++i) {
+    std::string k = lost[i].second;
+    std::replace(k.begin(), k.end(), '"', '\'');
+    o << (i ? ", " : "") << "\"" << k << "\": " << lost[i].first;
+  }
+  o << "}, \"wrong_examples\": [";
+  for (std::size_t i = 0; i < s.wrong_frames.size() && i < 6; ++i) {
+    const Frame& f = *s.wrong_frames[i];
+    const Outcome& w = after ? f.after : f.before;
+    std::snprintf(buf, sizeof buf, "%s{\"sequence\": %d, \"frame\": %d, \"distance_m\": %.3f, \"tilt_deg\": %.1f, \"error_mm\": %.1f, \"error_deg\": %.1f}",
+                  i ? ", " : "", f.sequence, f.index, f.distance, f.tilt_deg, w.err_mm, w.err_deg);
+    o << buf;
+  }
+  o << "]}";
+  return o.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("vsgrasp-hand-robustness-bench: wrong hand poses published as TRACKING, on independent renders (JSON)");
+  std::string models = VSGRASP_MODELS_DIR, report_md, json_out, dump;
+  int singles = 10000, sequences = 100, seq_frames = 100, jobs = 1;
+  uint64_t seed = 11;
+  app.add_option("--models", models)->capture_default_str();
+  app.add_option("--single", singles, "single frames (fresh tracker each)")->capture_default_str();
+  app.add_option("--sequences", sequences, "smooth sequences (tracker with history)")->capture_default_str();
+  app.add_option("--sequence-frames", seq_frames, "frames per sequence (15 fps)")->capture_default_str();
+  app.add_option("--seed", seed)->capture_default_str();
+  app.add_option("--jobs", jobs, "threads (results do not depend on it)")->capture_default_str();
+  app.add_option("--report-md", report_md, "write the Markdown fragment for docs/reliability.md");
+  app.add_option("--json", json_out, "also write the JSON to this file");
+  app.add_option("--dump-wrong", dump, "write the frames published wrong (after) to this folder");
+  bool verbose = false;
+  app.add_flag("--verbose", verbose, "list the working-range frames lost and the wrong ones (stderr)");
+  hand::HandTrackerParams tune;
+  app.add_option("--ambiguity-ratio", tune.ambiguity_ratio, "tracker setting (after)")->capture_default_str();
+  app.add_option("--order-margin", tune.min_order_margin, "tracker setting (after)")->capture_default_str();
+  app.add_option("--residual-floor", tune.residual_floor_px, "tracker setting (after)")->capture_default_str();
+  app.add_option("--harmless-separation", tune.harmless_separation_deg, "tracker setting (after)")->capture_default_str();
+  std::string samples;
+  app.add_option("--samples", samples, "write the first 12 single frames to this folder (to look at the renders)");
+  CLI11_PARSE(app, argc, argv);
+  cv::setNumThreads(1);
+  std::string cmdline = "build/bin/vsgrasp-hand-robustness-bench";
+  for (int i = 1; i < argc; ++i) cmdline += std::string(" ") + argv[i];
+
+  const HandPlateLayout layout = load_hand_plate_layout(models + "/hand_plate.yaml");
+  const camera_info_t camera = load_calibration(models + "/camera_bottom.yaml");
+  const bench::PlateRenderer renderer(layout, camera);
+  const vpHomogeneousMatrix mMh = to_vp(to_pose(layout.mMh));
+  const int W = camera.width, H = camera.height;
+
+  hand::HandTrackerParams before_p;
+  before_p.resolve_ambiguity = false;
+  before_p.min_order_margin = 0;
+  before_p.max_candidates = 7;
+  hand::HandTrackerParams after_p = tune;
+
+  std::vector<Frame> single(static_cast<std::size_t>(std::max(0, singles)));
+  std::vector<Frame> seq(static_cast<std::size_t>(std::max(0, sequences * seq_frames)));
+  std::mutex dump_mutex;
+  const auto t_start = std::chrono::steady_clock::now();
+
+  auto run_frame = [&](Frame& f, const vpHomogeneousMatrix& cMm, const bench::PlateAppearance& a, hand::HandTracker& tb,
+                       hand::HandTracker& ta) {
+    bench::PlateTruth truth;
+    const cv::Mat img = renderer.render(cMm, a, &truth);
+    f.working = truth.all_visible();
+    const vpHomogeneousMatrix cMh = cMm * mMh;
+    f.before = judge(tb.process(img, f.index), cMh);
+    f.after = judge(ta.process(img, f.index), cMh);
+    if (verbose && ((f.working && !f.after.tracking) || wrong(f.after) || wrong(f.before))) {
+      std::lock_guard<std::mutex> lock(dump_mutex);
+      std::fprintf(stderr, "s%d f%d d=%.3f tilt=%.1f working=%d gain=%.2f noise=%.1f blur=%.1f/%.1f clutter=%d | before %s %.1f mm %.1f deg | after %s %.1f mm %.1f deg\n",
+                   f.sequence, f.index, f.distance, f.tilt_deg, f.working, a.gain, a.noise_sigma, a.motion_px, a.defocus_sigma, a.clutter,
+                   f.before.tracking ? "T" : f.before.reason.c_str(), f.before.err_mm, f.before.err_deg,
+                   f.after.tracking ? "T" : f.after.raw.c_str(), f.after.err_mm, f.after.err_deg);
+    }
+    if (!samples.empty() && f.sequence < 0 && f.index < 12)
+      cv::imwrite(samples + "/single_" + std::to_string(f.index) + ".png", img);
+    if (!dump.empty() && wrong(f.after)) {
+      std::lock_guard<std::mutex> lock(dump_mutex);
+      cv::imwrite(dump + "/wrong_s" + std::to_string(f.sequence) + "_f" + std::to_string(f.index) + ".png", img);
+    }
+  };
+
+  auto single_worker = [&](int job) {
+    hand::HandTracker tb(layout, before_p), ta(layout, after_p);
+    tb.set_camera(camera);
+    ta.set_camera(camera);
+    for (int i = job; i < singles; i += jobs) {
+      std::mt19937_64 rng(seed * 1000003ull + static_cast<uint64_t>(i));
+      std::uniform_real_distribution<double> U(0, 1);
+      Frame& f = single[static_cast<std::size_t>(i)];
+      f.index = i;
+      f.distance = 0.2 + 0.4 * U(rng);
+      const double tilt = 60 * kDeg * U(rng);
+      f.tilt_deg = tilt / kDeg;
+      const double u = W * U(rng), v = H * U(rng), az = 2 * M_PI * U(rng), roll = 2 * M_PI * U(rng);
+      const vpHomogeneousMatrix cMm = bench::plate_pose_on_ray(renderer, u, v, f.distance, tilt, az, roll);
+      const bench::PlateAppearance a = bench::random_appearance(rng);
+      tb.reset();
+      ta.reset();
+      run_frame(f, cMm, a, tb, ta);
+    }
+  };
+
+  auto sequence_worker = [&](int job) {
+    for (int s = job; s < sequences; s += jobs) {
+      hand::HandTracker tb(layout, before_p), ta(layout, after_p);
+      tb.set_camera(camera);
+      ta.set_camera(camera);
+      std::mt19937_64 rng((seed + 7777) * 1000003ull + static_cast<uint64_t>(s));
+      std::uniform_real_distribution<double> U(0, 1);
+      auto R = [&](double a, double b) { return a + (b - a) * U(rng); };
+      // A hand moving in front of the camera: distance, image position and
+      // roll vary smoothly; the tilt vector (tilt and its direction) passes
+      // within a few degrees of the line of sight at mid-sequence.
+      const double d0 = R(0.28, 0.52), dA = R(0, 0.08), dw = R(0.3, 1.2), dp = R(0, 2 * M_PI);
+      const double uA = R(0.1, 0.35) * W, uw = R(0.2, 0.8), up = R(0, 2 * M_PI);
+      const double vA = R(0.1, 0.35) * H, vw = R(0.2, 0.8), vp = R(0, 2 * M_PI);
+      const double closest = R(0, 8) * kDeg, dir = R(0, 2 * M_PI), speed = R(4, 20) * kDeg;
+      const double wob = R(0, 4) * kDeg, wobw = R(0.5, 2);
+      const double roll0 = R(0, 2 * M_PI), rollw = R(-30, 30) * kDeg;
+      const double tc = R(0.3, 0.7) * seq_frames / 15.0;
+      bench::PlateAppearance base = bench::random_appearance(rng, 0);
+      const int occ_start = U(rng) < 0.3 ? static_cast<int>(R(0, seq_frames)) : -1, occ_len = static_cast<int>(R(3, 15));
+      for (int k = 0; k < seq_frames; ++k) {
+        const double t = k / 15.0;
+        Frame& f = seq[static_cast<std::size_t>(s * seq_frames + k)];
+        f.sequence = s;
+        f.index = k;
+        f.distance = std::clamp(d0 + dA * std::sin(dw * t + dp), 0.2, 0.6);
+        const double u = W / 2.0 + uA * std::sin(uw * t + up), v = H / 2.0 + vA * std::sin(vw * t + vp);
+        const Eigen::Vector2d tau = closest * Eigen::Vector2d(std::cos(dir), std::sin(dir)) +
+                                    (t - tc) * speed * Eigen::Vector2d(-std::sin(dir), std::cos(dir)) +
+                                    wob * std::sin(wobw * t) * Eigen::Vector2d(1, 0.5);
+        double tilt = tau.norm();
+        tilt = std::min(tilt, 60 * kDeg);
+        f.tilt_deg = tilt / kDeg;
+        const vpHomogeneousMatrix cMm = bench::plate_pose_on_ray(renderer, u, v, f.distance, tilt, std::atan2(tau.y(), tau.x()),
+                                                                 roll0 + rollw * t);
+        bench::PlateAppearance a = base;
+        a.seed = base.seed + static_cast<uint64_t>(k);  // new noise each frame, same scene
+        a.occluder = occ_start >= 0 && k >= occ_start && k < occ_start + occ_len;
+        run_frame(f, cMm, a, tb, ta);
+      }
+    }
+  };
+
+  std::vector<std::thread> pool;
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(single_worker, j);
+  for (auto& th : pool) th.join();
+  pool.clear();
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(sequence_worker, j);
+  for (auto& th : pool) th.join();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+
+  const Summary sb = summarise(single, false), sa = summarise(single, true), qb = summarise(seq, false), qa = summarise(seq, true);
+  std::ostringstream js;
+  js << "{\n  \"benchmark\": \"vsgrasp-hand-robustness\",\n  \"command\": \"" << cmdline << "\",\n"
+     << "  \"renderer\": \"own (plate_renderer.cpp), models/camera_bottom.yaml intrinsics and plumb-bob distortion, 4x4 supersampling\",\n"
+     << "  \"range\": {\"distance_m\": [0.2, 0.6], \"tilt_deg\": [0, 60], \"roll\": \"any\", \"image_position\": \"anywhere\"},\n"
+     << "  \"wrong\": \"TRACKING with the hand pose more than 10 mm or 5 deg from the truth\",\n"
+     << "  \"seed\": " << seed << ", \"jobs\": " << jobs << ", \"run_time_s\": " << static_cast<int>(seconds) << ",\n"
+     << "  \"single_frames\": {\n    \"before\": " << json_summary(sb, false) << ",\n    \"after\": " << json_summary(sa, true)
+     << "\n  },\n  \"sequences\": {\"count\": " << sequences << ", \"frames_each\": " << seq_frames
+     << ",\n    \"before\": " << json_summary(qb, false) << ",\n    \"after\": " << json_summary(qa, true) << "\n  }\n}\n";
+  std::fputs(js.str().c_str(), stdout);
+  if (!json_out.empty()) std::ofstream(json_out) << js.str();
+
+  if (!report_md.empty()) {
+    std::ofstream md(report_md);
+    char buf[1024];
+    md << "| set | tracker | frames | detected in the working range | published TRACKING | wrong as TRACKING (> 1 cm or > 5 deg) | error when right: median, p95 | time per frame: median, p99 |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
+    auto row = [&](const char* set, const char* who, const Summary& s) {
+      std::snprintf(buf, sizeof buf, "| %s | %s | %ld | %.2f%% (%ld of %ld) | %ld | %ld (%.2f per 1000) | %.2f, %.2f mm; %.2f, %.2f deg | %.0f, %.0f us |\n", set,
+                    who, s.frames, s.working ? 100.0 * s.working_detected / s.working : 0.0, s.working_detected, s.working,
+                    s.tracking, s.wrong, s.frames ? 1000.0 * s.wrong / s.frames : 0.0, pct(s.err_mm, 0.5), pct(s.err_mm, 0.95),
+                    pct(s.err_deg, 0.5), pct(s.err_deg, 0.95), pct(s.us, 0.5), pct(s.us, 0.99));
+      md << buf;
+    };
+    row("single frames (no history)", "before", sb);
+    row("single frames (no history)", "after", sa);
+    row("sequences (history)", "before", qb);
+    row("sequences (history)", "after", qa);
+    md << "\nWorking range: 0.2-0.6 m, tilt 0-60 deg, every roundel wholly in view and not occluded. "
+       << "Renders by the benchmark's own renderer (not the simulator's), Pepper's bottom-camera intrinsics and distortion, "
+       << "clutter, occluders, blur, exposure and noise; sequences: " << sequences << " x " << seq_frames
+       << " frames at 15 fps whose tilt passes near zero. \"before\": one vpPose solution and no identification margin "
+       << "(the tracker as it was); \"after\": both planar solutions, margins and continuity.\n\n"
+       << "Command (" << static_cast<int>(seconds) << " s):\n\n```sh\n" << cmdline << "\n```\n";
+  }
+  return 0;
+}

@@ -1,0 +1,77 @@
+// vsgrasp-fault-campaign: kill -9 each process of the simulated system in
+// turn, mid-grasp, under procman (procman.cfg's sim commands, as ./vsgrasp
+// demo runs them), and measure respawn, the robot's stop, the servo's HOLD,
+// recovery and the grasp's outcome. Prints a Markdown fragment (and writes
+// JSON) for docs/reliability.md.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "vsgrasp/common/cli.hpp"
+#include "vsgrasp/common/log.hpp"
+#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/fault_campaign/fault_report.hpp"
+#include "vsgrasp/fault_campaign/fault_trial.hpp"
+
+using namespace vsgrasp;
+using namespace vsgrasp::fault_campaign;
+
+int main(int argc, char** argv) {
+  CLI::App app{"vsgrasp-fault-campaign: kill -9 each process mid-grasp under procman; Markdown and JSON figures"};
+  CommonOptions common;
+  add_common_options(app, common);
+  std::vector<std::string> processes = simulated_processes();
+  std::vector<std::string> stages = {"BASE_APPROACH", "ARM_SERVO"};
+  FaultTrialConfig base;
+  base.bin_dir = VSGRASP_FC_BIN_DIR;
+  base.models_dir = VSGRASP_FC_MODELS_DIR;
+  base.procman_cfg = VSGRASP_FC_PROCMAN_CFG;
+  std::string out = "/tmp/vsgrasp-fault-campaign-" + std::to_string(getpid());
+  std::string report_md, json_file;
+  app.add_option("--processes", processes, "procman commands to kill")->delimiter(',')->capture_default_str();
+  app.add_option("--stages", stages, "servo states to kill them in")->delimiter(',')->capture_default_str();
+  app.add_option("--kill-after", base.kill_after_s, "robot seconds in the stage before the kill")->capture_default_str();
+  app.add_option("--seed", base.seed, "vsgrasp-grasp --reset --seed")->capture_default_str();
+  app.add_option("--bin", base.bin_dir, "vsgrasp binaries")->capture_default_str();
+  app.add_option("--models", base.models_dir, "models folder")->capture_default_str();
+  app.add_option("--procman-config", base.procman_cfg, "procman.cfg")->capture_default_str();
+  app.add_option("--out", out, "logs of every trial (procman, client, the run's images)")->capture_default_str();
+  app.add_option("--report-md", report_md, "also write the Markdown fragment here");
+  app.add_option("--json", json_file, "write the figures as JSON here");
+  app.add_option("--timeout", base.trial_timeout_s, "wall seconds per grasp")->capture_default_str();
+  if (int rc = parse_command_line(app, argc, argv, common, "vsgrasp-fault-campaign"); rc >= 0) return rc;
+  std::ostringstream cmd;
+  for (int i = 0; i < argc; ++i) cmd << (i ? " " : "") << argv[i];
+  ::mkdir(out.c_str(), 0755);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<FaultTrialResult> results;
+  int k = 0;
+  for (const auto& stage : stages)
+    for (const auto& p : processes) {
+      if (shutdown_requested()) break;
+      FaultTrialConfig c = base;
+      c.process = p;
+      c.stage = stage;
+      c.run_dir = out + "/" + std::to_string(k) + "-" + p + "-" + stage;
+      c.lcm_url = "udpm://239.255.76.67:" + std::to_string(7300 + (getpid() % 100) * 4 + (k % 4)) + "?ttl=0";
+      ++k;
+      log_info("trial ", k, ": kill -9 ", p, " in ", stage);
+      FaultTrialResult r = run_fault_trial(c);
+      log_info("  ", r.error.empty() ? r.recovery : r.error, "; ", r.outcome);
+      results.push_back(std::move(r));
+    }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string md = to_markdown(results, cmd.str(), wall);
+  std::fputs(md.c_str(), stdout);
+  std::fflush(stdout);
+  if (!report_md.empty()) std::ofstream(report_md) << md;
+  if (!json_file.empty()) std::ofstream(json_file) << to_json(results, cmd.str(), wall);
+  for (const auto& r : results)
+    if (!r.error.empty()) return 1;
+  return 0;
+}
