@@ -27,6 +27,10 @@ if(VSGRASP_SANITIZE OR VSGRASP_FUZZ)
   # GCC takes narrowing in list-initialisation with a warning, clang refuses it.
   add_compile_options(${_vsgrasp_san} -gline-tables-only -Wno-c++11-narrowing)
   add_link_options(-fsanitize=address,undefined)
+  # Preloaded by the sanitized test runs (./vsgrasp): see fuzz/keep_libraries_loaded.c.
+  add_library(vsgrasp_keep_libraries_loaded SHARED fuzz/keep_libraries_loaded.c)
+  set_target_properties(vsgrasp_keep_libraries_loaded PROPERTIES COMPILE_OPTIONS "-O2" LINK_OPTIONS ""
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 endif()
 
 # Binaries land in build/bin so that the entry script, procman.cfg and the

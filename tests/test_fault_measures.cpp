@@ -199,11 +199,11 @@ TEST(FaultCampaign, TableFromTrialsCsv) {
   EXPECT_EQ(c.late_commands, 9);
   EXPECT_NEAR(c.time_to_grasp_mean_s, 21.0, 1e-9);
   EXPECT_TRUE(add_relay_channel(
-      "{\"CAMERA_BOTTOM\": {\"received\": 200, \"sent\": 190, \"dropped\": 10, \"mean_delay_ms\": 150.5}}",
+      "{\"CAMERA_BOTTOM\": {\"received\": 200, \"sent\": 190, \"dropped\": 10, \"mean_delay_ms\": 150.7}}",
       "CAMERA_BOTTOM", &c.image));
   EXPECT_FALSE(add_relay_channel("{}", "ARM_COMMAND", &c.arm_command));
   EXPECT_NEAR(c.image.loss(), 0.05, 1e-12);
-  EXPECT_NEAR(c.image.mean_delay_ms(), 150.5, 1e-9);
+  EXPECT_NEAR(c.image.mean_delay_ms(), 150.7, 1e-9);
   CampaignParams p;
   const std::string md = fault_table_markdown({c}, p, "vsgrasp-network-faults --trials 10", 600);
   EXPECT_NE(md.find("| 5% loss | 2 of 3 (1 not run) | 4.00 / 10.50 | 2 | 1 | 2 (ARM_SERVO 1, LIFT 1) | 9 | 6 | 21.0 | "
@@ -246,8 +246,9 @@ TEST(FaultOptions, FaultImpliesRelayAndRealtime) {
   const auto cmds = job_process_commands(test::binary_path(""), job_lcm_url(0, 1234), nullptr, net);
   ASSERT_GE(cmds.size(), 2u);
   const std::string sim = join_command(cmds[0].argv), relay = join_command(cmds[1].argv);
-  EXPECT_NE(sim.find("--realtime --lcm-url " + net.robot_url), std::string::npos) << sim;
-  EXPECT_NE(relay.find("--robot-url " + net.robot_url + " --computer-url " + job_lcm_url(0, 1234)), std::string::npos)
+  EXPECT_NE(sim.find("--realtime --lcm-url '" + net.robot_url + "'"), std::string::npos) << sim;
+  EXPECT_NE(relay.find("--robot-url '" + net.robot_url + "' --computer-url '" + job_lcm_url(0, 1234) + "'"),
+            std::string::npos)
       << relay;
   EXPECT_NE(relay.find("--fault 'CAMERA_BOTTOM*:drop=0.05' --seed 9"), std::string::npos) << relay;
   EXPECT_NE(robot_lcm_url(0, 1234), job_lcm_url(0, 1234));

@@ -44,14 +44,14 @@ bool pump(LcmNode& node, Pred done, double timeout_s) {
   return true;
 }
 
-// Sends `probe` until `answered` or the deadline (a loaded machine may take
-// long to start a process and subscribe).
+// Sends `probe` every 2 s until `answered` or the deadline (a loaded machine
+// may take long to start a process and subscribe, or to process an image).
 bool probe_until_answered(LcmNode& node, const std::function<void()>& probe, const std::function<bool()>& answered,
                           double deadline_s = 60.0) {
   const int64_t end = wall_utime() + static_cast<int64_t>(deadline_s * 1e6);
   while (wall_utime() < end) {
     probe();
-    if (pump(node, answered, 1.0)) return true;
+    if (pump(node, answered, 2.0)) return true;
   }
   return false;
 }
@@ -116,14 +116,20 @@ void tracker_survives(const std::string& binary, const std::string& out_channel,
     node.publish("CAMERA_BOTTOM_INFO", info);
     node.publish("CAMERA_BOTTOM", img);
   };
-  auto got_last = [&] { return !answered.empty() && answered.back() == u; };
-  ASSERT_TRUE(probe_until_answered(node, probe, got_last)) << p.output();
+  // Answered: a pose of an image sent since `since` (only the newest image is
+  // processed when they queue up, so not necessarily the last one).
+  int64_t since = 0;
+  auto answered_since = [&] { return !answered.empty() && answered.back() >= since; };
+  since = u + 1;
+  ASSERT_TRUE(probe_until_answered(node, probe, answered_since)) << p.output();
   const std::vector<std::string> channels = {"CAMERA_BOTTOM", "CAMERA_BOTTOM_INFO"};
   const auto sent = send_battery(node, channels);
-  ASSERT_TRUE(probe_until_answered(node, probe, got_last)) << "no answer after the battery\n" << p.output();
+  since = u + 1;
+  ASSERT_TRUE(probe_until_answered(node, probe, answered_since)) << "no answer after the battery\n" << p.output();
   EXPECT_TRUE(p.running());
   send_oversize(node, channels);
-  ASSERT_TRUE(probe_until_answered(node, probe, got_last)) << "no answer after 17 MiB\n" << p.output();
+  since = u + 1;
+  ASSERT_TRUE(probe_until_answered(node, probe, answered_since)) << "no answer after 17 MiB\n" << p.output();
   EXPECT_TRUE(p.running());
   expect_refusals_logged(p, sent);
 }
@@ -154,13 +160,17 @@ TEST(HostileMessages, ServoSurvivesAndAnswers) {
     node.publish("OBJECT_POSE", w.object_pose());
     node.publish("HAND_POSE", w.hand_pose());
   };
-  auto got_last = [&] { return !arm.empty() && arm.back() == w.utime; };
-  ASSERT_TRUE(probe_until_answered(node, probe, got_last)) << p.output();
+  int64_t since = 0;
+  auto answered_since = [&] { return !arm.empty() && arm.back() >= since; };
+  since = w.utime + 1;
+  ASSERT_TRUE(probe_until_answered(node, probe, answered_since)) << p.output();
   const std::vector<std::string> channels = {"OBJECT_POSE", "HAND_POSE", "ROBOT_STATE", "SERVO_CONTROL"};
   const auto sent = send_battery(node, channels);
-  ASSERT_TRUE(probe_until_answered(node, probe, got_last)) << "no answer after the battery\n" << p.output();
+  since = w.utime + 1;
+  ASSERT_TRUE(probe_until_answered(node, probe, answered_since)) << "no answer after the battery\n" << p.output();
   send_oversize(node, channels);
-  ASSERT_TRUE(probe_until_answered(node, probe, got_last)) << "no answer after 17 MiB\n" << p.output();
+  since = w.utime + 1;
+  ASSERT_TRUE(probe_until_answered(node, probe, answered_since)) << "no answer after 17 MiB\n" << p.output();
   EXPECT_TRUE(p.running());
   expect_refusals_logged(p, sent);
 }

@@ -243,8 +243,10 @@ TEST(Relay, DelayKeepsOrderReorderOvertakes) {
         relay.release_due(now, publish);
       }
     }
-    now += 2000000;
-    relay.release_due(now, publish);
+    for (int k = 0; k < 1000; ++k) {  // the tail, still released every ms
+      now += 1000;
+      relay.release_due(now, publish);
+    }
     const auto& c = relay.stats().all().at({Side::Robot, "CAMERA_BOTTOM"});
     return std::make_tuple(order, c.mean_delay_s(), c.reordered);
   };

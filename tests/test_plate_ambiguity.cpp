@@ -84,47 +84,59 @@ TEST(PlateAmbiguity, RendererGroundTruthMatchesTheProjection) {
 }
 
 TEST(PlateAmbiguity, LowTiltViewWhereTheOldChoicePicksTheWrongBranchIsRightOrLost) {
-  // Found with the renderer: at 0.5 m and 9-20 deg of tilt the single
-  // vpPose solution of the old tracker is sometimes the mirrored branch.
-  int legacy_wrong = 0, wrong_now = 0, tracking_now = 0, lost_ambiguous = 0;
-  std::string first_legacy_wrong;
+  // Found with the renderer: frame 33 of the benchmark's single frames
+  // (seed 11), the plate at 0.545 m tilted 13.4 deg, motion blur 3.1 px.
+  // The old tracker's one vpPose solution is the mirrored branch, about
+  // 30 deg off with a residual under 1 px.
+  const bench::RandomView view = bench::random_single_view(renderer(), 11, 33);
+  ASSERT_NEAR(view.distance, 0.545, 0.001);
+  ASSERT_NEAR(view.tilt / kDeg, 13.4, 0.1);
+  const cv::Mat img = renderer().render(view.cMm, view.appearance);
+  HandTracker old(layout(), legacy()), now(layout());
+  old.set_camera(camera());
+  now.set_camera(camera());
+  const tracked_pose_t mo = old.process(img, 1), mn = now.process(img, 1);
+  ASSERT_EQ(mo.status, tracked_pose_t::STATUS_TRACKING) << mo.reason;
+  const Error eo = error_of(mo, view.cMm);
+  std::printf("old tracker: %.1f mm, %.1f deg off, residual %.2f px; now: %s\n", eo.mm, eo.deg, mo.reprojection_error,
+              mn.status == tracked_pose_t::STATUS_TRACKING ? "TRACKING" : mn.reason.c_str());
+  EXPECT_GT(eo.deg, 10) << "the case this test guards: the old choice is the wrong branch";
+  EXPECT_LT(mo.reprojection_error, 1.0);
+  EXPECT_FALSE(wrong(mn, view.cMm));
+  if (mn.status == tracked_pose_t::STATUS_LOST) EXPECT_NE(mn.reason.find("ambiguous plane pose"), std::string::npos) << mn.reason;
+}
+
+TEST(PlateAmbiguity, LowTiltViewsAtHalfAMetreAreRightOrLost) {
+  // 48 views at 0.5 m, 9-20 deg of tilt, no clutter: nothing wrong, and most
+  // are still decided by the residual margin.
+  int wrong_now = 0, tracking_now = 0;
   for (int k = 0; k < 48; ++k) {
     const vpHomogeneousMatrix cMm = low_tilt_view(k);
-    const cv::Mat img = renderer().render(cMm, plain(100 + static_cast<uint64_t>(k), 3.0));
-    HandTracker old(layout(), legacy()), now(layout());
-    old.set_camera(camera());
+    bench::PlateAppearance a = plain(100 + static_cast<uint64_t>(k), 3.0);
+    a.motion_px = 1 + (k % 3);
+    a.motion_angle = 0.4 * k;
+    const cv::Mat img = renderer().render(cMm, a);
+    HandTracker now(layout());
     now.set_camera(camera());
-    const tracked_pose_t mo = old.process(img, k), mn = now.process(img, k);
-    if (wrong(mo, cMm)) {
-      ++legacy_wrong;
-      if (first_legacy_wrong.empty()) {
-        const Error e = error_of(mo, cMm);
-        first_legacy_wrong = "view " + std::to_string(k) + ": " + std::to_string(e.mm) + " mm, " + std::to_string(e.deg) + " deg";
-      }
-    }
+    const tracked_pose_t mn = now.process(img, k);
     if (wrong(mn, cMm)) {
       ++wrong_now;
       const Error e = error_of(mn, cMm);
       ADD_FAILURE() << "view " << k << " published " << e.mm << " mm, " << e.deg << " deg off as TRACKING";
     }
     if (mn.status == tracked_pose_t::STATUS_TRACKING) ++tracking_now;
-    else {
-      EXPECT_FALSE(mn.reason.empty());
-      if (mn.reason.find("ambiguous plane pose") != std::string::npos) ++lost_ambiguous;
-    }
+    else EXPECT_FALSE(mn.reason.empty());
   }
-  std::printf("low tilt at 0.5 m, 48 views: old tracker wrong %d (%s), now wrong %d, tracking %d, lost as ambiguous %d\n",
-              legacy_wrong, first_legacy_wrong.c_str(), wrong_now, tracking_now, lost_ambiguous);
-  EXPECT_GE(legacy_wrong, 1) << "the old choice should fail on some of these views (the case this test guards)";
+  std::printf("low tilt at 0.5 m, 48 views: tracking %d, wrong %d\n", tracking_now, wrong_now);
   EXPECT_EQ(wrong_now, 0);
-  EXPECT_GE(tracking_now, 24);  // most views are still decided by the residual margin
+  EXPECT_GE(tracking_now, 24);
 }
 
 TEST(PlateAmbiguity, ConfusableMarkerOrderingIsLostWithItsReason) {
-  // A plate whose roundels are almost a square: a quarter turn of the
-  // ordering explains the image nearly as well as the right one.
+  // A plate whose roundels make a square: every quarter turn of the
+  // ordering explains the image as well as the right one.
   HandPlateLayout square = layout();
-  square.centres = {{0.016, 0.016}, {-0.016, 0.016}, {-0.016, -0.016}, {0.0163, -0.016}};
+  square.centres = {{0.016, 0.016}, {-0.016, 0.016}, {-0.016, -0.016}, {0.016, -0.016}};
   const bench::PlateRenderer r(square, camera(), 2);
   int lost_order = 0, wrong_now = 0, legacy_wrong = 0;
   for (int k = 0; k < 8; ++k) {
@@ -139,15 +151,17 @@ TEST(PlateAmbiguity, ConfusableMarkerOrderingIsLostWithItsReason) {
     if (m.status == tracked_pose_t::STATUS_LOST && m.reason.find("marker order ambiguous") != std::string::npos) ++lost_order;
     std::printf("view %d: %s\n", k, m.status == tracked_pose_t::STATUS_TRACKING ? "TRACKING" : m.reason.c_str());
   }
-  std::printf("near-square plate: lost for the ordering %d of 8, old tracker wrong %d\n", lost_order, legacy_wrong);
+  std::printf("square plate: lost for the ordering %d of 8, old tracker wrong %d\n", lost_order, legacy_wrong);
+  EXPECT_GE(legacy_wrong, 1);  // the old tracker guessed one of the four turns
   EXPECT_EQ(wrong_now, 0);
   EXPECT_EQ(lost_order, 8);
 }
 
 TEST(PlateAmbiguity, SequenceKeepsTheRightBranchThroughLowTilt) {
   // The hand turns at 15 deg/s so that its normal passes 1.5 deg from the
-  // line of sight, at 0.5 m, 15 fps: continuity with the last pose keeps the
-  // right branch where a single frame could not tell.
+  // line of sight, at 0.58 m with 3 px of motion blur, 15 fps: continuity
+  // with the last pose keeps the right branch where a single frame could
+  // not tell.
   HandTracker tr(layout());
   tr.set_camera(camera());
   int tracking = 0, wrong_frames = 0, decided_by_history = 0;
@@ -156,8 +170,11 @@ TEST(PlateAmbiguity, SequenceKeepsTheRightBranchThroughLowTilt) {
     const double t = (f - frames / 2) / 15.0;
     const Eigen::Vector2d tau = 1.5 * kDeg * Eigen::Vector2d(0, 1) + t * 15 * kDeg * Eigen::Vector2d(1, 0);
     const vpHomogeneousMatrix cMm =
-        bench::plate_pose_on_ray(renderer(), 320 + 2 * f, 240, 0.5, tau.norm(), std::atan2(tau.y(), tau.x()), 0.3 + 0.01 * f);
-    const cv::Mat img = renderer().render(cMm, plain(500 + static_cast<uint64_t>(f), 3.0));
+        bench::plate_pose_on_ray(renderer(), 320 + 2 * f, 240, 0.58, tau.norm(), std::atan2(tau.y(), tau.x()), 0.3 + 0.01 * f);
+    bench::PlateAppearance a = plain(500 + static_cast<uint64_t>(f), 4.0);
+    a.motion_px = 3;
+    a.motion_angle = 0.5;
+    const cv::Mat img = renderer().render(cMm, a);
     HandTracker single(layout());  // the same frame without history
     single.set_camera(camera());
     const tracked_pose_t m = tr.process(img, f), s = single.process(img, f);
@@ -175,4 +192,5 @@ TEST(PlateAmbiguity, SequenceKeepsTheRightBranchThroughLowTilt) {
               frames, decided_by_history, wrong_frames);
   EXPECT_EQ(wrong_frames, 0);
   EXPECT_GE(tracking, frames - 3);
+  EXPECT_GE(decided_by_history, 1) << "no frame needed the history: the sequence does not test continuity";
 }

@@ -9,6 +9,7 @@
 
 #include "support/test_support.hpp"
 #include "vsgrasp/base_command_t.hpp"
+#include "vsgrasp/common/clock.hpp"
 #include "vsgrasp/common/lcm_node.hpp"
 #include "vsgrasp/fault_campaign/fault_trial.hpp"
 #include "vsgrasp/image_t.hpp"
@@ -136,16 +137,27 @@ TEST(ProcessFaults, SimulatorWatchdogStopsTheRobot200msOfRobotTimeAfterTheLastCo
     if (still_ms < 0 && std::abs(s.vx) < 0.005 && std::abs(s.yaw) < 0.01) still_ms = dt_ms;
   }
   EXPECT_TRUE(full_speed_before);
-  // The watchdog: no stop counted up to 200 ms, counted by the next frame.
+  // The watchdog: no stop counted up to 200 ms, counted by the next frame's
+  // status (stamped a physics step after its image; the command itself was
+  // taken in a step after the image it answers).
+  // (SIM_STATUS is stamped one physics step, about 4 ms, after its frame.)
   int64_t stops_at_200 = -1, stops_after = -1;
+  double after_ms = -1;
   for (const auto& [u, n] : watchdog) {
     const double dt_ms = static_cast<double>(u - last_answered) * 1e-3;
-    if (dt_ms <= 200) stops_at_200 = n;
-    else if (dt_ms <= 200 + 67 && stops_after < 0) stops_after = n;
+    if (dt_ms <= 205) {
+      stops_at_200 = n;
+    } else if (stops_after < 0) {
+      stops_after = n;
+      after_ms = dt_ms;
+    }
   }
-  ASSERT_GE(stops_at_200, 0);
-  ASSERT_GE(stops_after, 0) << "a SIM_STATUS within one frame after 200 ms";
-  EXPECT_EQ(stops_after - stops_at_200, 2) << "the base and the head gates expired";
+  std::string series;
+  for (const auto& [u, n] : watchdog) series += " " + std::to_string((u - last_answered) / 1000) + ":" + std::to_string(n);
+  ASSERT_GE(stops_at_200, 0) << series;
+  ASSERT_GE(stops_after, 0) << series;
+  EXPECT_LE(after_ms, 205 + 67) << "the next frame" << series;
+  EXPECT_EQ(stops_after - stops_at_200, 2) << "the base and the head gates expired; ms:stops" << series;
   // The stop then follows the base's 0.5 m/s^2 limit and the 30 ms velocity
   // lag: v/a = 100 ms, a few lag constants, one ROBOT_STATE period (20 ms).
   ASSERT_GT(first_slower_ms, 0);

@@ -11,6 +11,7 @@
 // CAP_NET_ADMIN, no `ip`). The namespaces are named per run and always
 // deleted, with anything left inside them.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -142,9 +143,12 @@ TEST_F(TwoHosts, TtlOneCrossesTheVethAndTtlZeroStaysInItsNamespace) {
   }
 }
 
-// The simulator and its deputy on the robot, trackers, servo, grasp client
-// and their deputy on the computer, the sheriff on the computer: one PBVS
-// grasp succeeds across the veth.
+// The simulator and its deputy on the robot; trackers, servo and their deputy
+// on the computer; the sheriff, on the computer, brings both up
+// (tests/data/two_hosts.cfg, script "bring-up"). Once the object tracker
+// tracks the box (its output reaches the sheriff through the computer's
+// deputy), one PBVS grasp is run on the computer: vsgrasp-grasp exits 0 only
+// if the servo reached DONE and the simulator, across the veth, says SUCCESS.
 TEST_F(TwoHosts, GraspSucceedsAcrossTheLink) {
   for (const char* b : {"vsgrasp-procman", "vsgrasp-sim", "vsgrasp-hand-tracker", "vsgrasp-object-tracker",
                         "vsgrasp-servo", "vsgrasp-grasp"})
@@ -156,36 +160,66 @@ TEST_F(TwoHosts, GraspSucceedsAcrossTheLink) {
   Subprocess computer(in(pair_->b(), {procman, "--deputy", "--name", "computer", "--lcm-url", url}), env);
   const std::string bin = binary_path("");
   Subprocess sheriff(in(pair_->b(), {procman, "--config", source_path("tests/data/two_hosts.cfg"), "--no-deputy",
-                                     "--script", "two-hosts", "--exit-when-done", "--timeout", "540", "--lcm-url", url}),
+                                     "--script", "bring-up", "--lcm-url", url}),
                      {"LCM_DEFAULT_URL=" + url, "VSGRASP_BIN=" + bin.substr(0, bin.size() - 1),
                       "VSGRASP_MODELS=" + source_path("models")});
-  // Follow the run: which process runs in which namespace, the grasp's line.
+  // Which process runs in which namespace, looked at every second.
   std::set<std::string> seen_a, seen_b;
-  std::string line, grasp_line;
   using clk = std::chrono::steady_clock;
-  const auto deadline = clk::now() + 580s;
   auto next_look = clk::now();
-  while (clk::now() < deadline) {
-    const bool got = sheriff.read_line(line, 200ms);
-    if (got && line.find("GRASP ") != std::string::npos) grasp_line = line;
+  auto keep_up = [&] {
     drain(robot);
     drain(computer);
-    if (clk::now() >= next_look) {
-      for (const auto& n : names_in(pair_->a())) seen_a.insert(n);
-      for (const auto& n : names_in(pair_->b())) seen_b.insert(n);
-      next_look = clk::now() + 1s;
-    }
-    if (!got && !sheriff.running()) break;
+    if (clk::now() < next_look) return;
+    for (const auto& n : names_in(pair_->a())) seen_a.insert(n);
+    for (const auto& n : names_in(pair_->b())) seen_b.insert(n);
+    next_look = clk::now() + 1s;
+  };
+  std::string line;
+  bool tracking = false;
+  const auto up_deadline = clk::now() + 300s;
+  while (!tracking && clk::now() < up_deadline && sheriff.running()) {
+    if (sheriff.read_line(line, 200ms) && line.find("[computer:object-tracker]") != std::string::npos &&
+        line.find(": TRACKING") != std::string::npos)
+      tracking = true;
+    keep_up();
   }
-  const int rc = sheriff.wait(30s);
+  ASSERT_TRUE(tracking) << "the object tracker never tracked the box\n" << sheriff.output();
+
+  Subprocess grasp(in(pair_->b(), {binary_path("vsgrasp-grasp"), "--reset", "--seed", "1", "--mode", "pbvs",
+                                   "--timeout", "400", "--lcm-url", url}),
+                   env);
+  const auto grasp_deadline = clk::now() + 480s;
+  std::string grasp_line;
+  while (grasp.running() && clk::now() < grasp_deadline) {
+    if (grasp.read_line(line, 200ms) && line.find("GRASP ") != std::string::npos) grasp_line = line;
+    drain(sheriff);
+    keep_up();
+  }
+  const int grasp_rc = grasp.wait(30s);
+  if (grasp_line.empty() && grasp.output().find("GRASP ") != std::string::npos) {
+    const auto p = grasp.output().find("GRASP ");
+    grasp_line = grasp.output().substr(p, grasp.output().find('\n', p) - p);
+  }
   const std::string drops = "robot: " + drops_in(pair_->a()) + "; computer: " + drops_in(pair_->b());
-  EXPECT_EQ(rc, 0) << drops << "\n" << sheriff.output();
-  EXPECT_NE(grasp_line.find("GRASP SUCCEEDED"), std::string::npos) << "grasp: '" << grasp_line << "'\n"
-                                                                    << sheriff.output();
-  // The client's output came to the sheriff from the computer's deputy.
-  EXPECT_NE(sheriff.output().find("[computer:grasp] GRASP SUCCEEDED"), std::string::npos) << sheriff.output();
+  EXPECT_EQ(grasp_rc, 0) << grasp.output() << "\n" << drops << "\n" << sheriff.output();
+  EXPECT_EQ(grasp_line.rfind("GRASP SUCCEEDED", 0), 0u) << "grasp: '" << grasp_line << "'";
+
+  // Ctrl-C: the sheriff stops what it started on both deputies, exit 0.
+  sheriff.signal(SIGINT);
+  const auto down_deadline = clk::now() + 120s;
+  while (sheriff.running() && clk::now() < down_deadline) {
+    sheriff.read_line(line, 200ms);
+    drain(robot);
+    drain(computer);
+  }
+  EXPECT_EQ(sheriff.wait(30s), 0) << sheriff.output();
+  for (const char* id : {"sim", "hand-tracker", "object-tracker", "servo"})
+    EXPECT_NE(sheriff.output().find(std::string("[procman] ") + id + ": Stopped (OK)"), std::string::npos)
+        << id << " was not stopped cleanly\n" << sheriff.output();
+
   // comm is cut at 15 characters.
-  EXPECT_TRUE(seen_a.count("vsgrasp-sim")) << "robot namespace had no simulator";
+  EXPECT_TRUE(seen_a.count("vsgrasp-sim")) << "the robot namespace had no simulator";
   EXPECT_FALSE(seen_b.count("vsgrasp-sim")) << "the simulator ran on the computer";
   for (const char* n : {"vsgrasp-servo", "vsgrasp-hand-tr", "vsgrasp-object-", "vsgrasp-grasp"}) {
     EXPECT_TRUE(seen_b.count(n)) << n << " did not run on the computer";

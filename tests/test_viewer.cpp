@@ -153,7 +153,12 @@ TEST(ViewerProjector, MatchesOpenCvWithDistortionAndRefusesWhatFoldsBack) {
   to_cv(info, K, D);
   std::vector<cv::Point3d> pts;
   cv::RNG rng(1);
-  for (int i = 0; i < 200; ++i) pts.emplace_back(rng.uniform(-0.3, 0.3), rng.uniform(-0.25, 0.25), rng.uniform(0.3, 1.0));
+  for (int i = 0; i < 200; ++i) {
+    // Named draws: the order in which function arguments are evaluated is unspecified
+    // (gcc goes right to left, clang left to right), and z decides what is in view.
+    const double z = rng.uniform(0.3, 1.0), y = rng.uniform(-0.25, 0.25), x = rng.uniform(-0.3, 0.3);
+    pts.emplace_back(x, y, z);
+  }
   std::vector<cv::Point2d> ref;
   cv::projectPoints(pts, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, ref);
   for (std::size_t i = 0; i < pts.size(); ++i) {

@@ -20,7 +20,7 @@
 namespace vsgrasp::wire {
 
 // Bounds shared by many fields (one line of justification each).
-constexpr int32_t kMaxJoints = 64;         // Pepper has 17 body joints + 2 hands; 64 leaves room for any robot model
+constexpr int32_t kMaxJoints = 64;         // Pepper reports about 20 joints; 64 leaves room for another robot model
 constexpr int32_t kMaxNameBytes = 256;     // joint, frame, link and host names are identifiers
 constexpr int32_t kMaxTextBytes = 4096;    // reasons, messages, paths, device strings: PATH_MAX
 constexpr int32_t kMaxModeBytes = 64;      // enumerated words ("pbvs", "plumb_bob", "qr")
@@ -78,7 +78,7 @@ class Cursor {
     if (*n < 0) return bad_count(field, *n, "is negative");
     if (*n > max) return bad_count(field, *n, "is over the cap " + std::to_string(max));
     if (min_element_bytes > 0 && static_cast<std::size_t>(*n) > left() / min_element_bytes)
-      return fail(DecodeOutcome::Truncated, std::string(type_) + "." + field + " = " + std::to_string(*n) + " needs " +
+      return fail(DecodeOutcome::Truncated, name(field) + " = " + std::to_string(*n) + " needs " +
                                                 std::to_string(static_cast<std::size_t>(*n) * min_element_bytes) +
                                                 " bytes, " + std::to_string(left()) + " left");
     return true;
@@ -90,19 +90,21 @@ class Cursor {
     if (len < 1) return bad_count(field, len, "is a string length below 1 (it counts the NUL)");
     if (len - 1 > max_bytes) return bad_count(field, len, "is over the string cap " + std::to_string(max_bytes + 1));
     if (static_cast<std::size_t>(len) > left())
-      return fail(DecodeOutcome::Truncated, std::string(type_) + "." + field + " string length " + std::to_string(len) +
+      return fail(DecodeOutcome::Truncated, name(field) + " string length " + std::to_string(len) +
                                                 ", " + std::to_string(left()) + " bytes left");
     const uint8_t* s = p_ + pos_;
-    if (s[len - 1] != 0) return fail(DecodeOutcome::Invalid, std::string(type_) + "." + field + " has no NUL terminator");
+    if (s[len - 1] != 0) return fail(DecodeOutcome::Invalid, name(field) + " has no NUL terminator");
     if (std::memchr(s, 0, static_cast<std::size_t>(len - 1)) != nullptr)
-      return fail(DecodeOutcome::Invalid, std::string(type_) + "." + field + " has a NUL inside the string");
+      return fail(DecodeOutcome::Invalid, name(field) + " has a NUL inside the string");
     pos_ += static_cast<std::size_t>(len);
     return true;
   }
   // A per-type rule broken.
-  bool invalid(const std::string& why) { return fail(DecodeOutcome::Invalid, std::string(type_) + "." + why); }
+  bool invalid(const std::string& why) { return fail(DecodeOutcome::Invalid, name(why.c_str())); }
+  // "type.nested[i].field", for the reasons.
+  std::string name(const char* field) const { return std::string(type_) + "." + prefix_ + field; }
   bool bad_count(const char* field, int64_t value, const std::string& what) {
-    return fail(DecodeOutcome::BadCount, std::string(type_) + "." + field + " = " + std::to_string(value) + " " + what);
+    return fail(DecodeOutcome::BadCount, name(field) + " = " + std::to_string(value) + " " + what);
   }
   bool fail(DecodeOutcome::Kind kind, std::string why) {
     if (good()) outcome_ = DecodeOutcome{kind, std::move(why)};
@@ -111,7 +113,7 @@ class Cursor {
 
  private:
   bool truncated(const char* field, std::size_t need) {
-    return fail(DecodeOutcome::Truncated, std::string(type_) + "." + field + " needs " + std::to_string(need) +
+    return fail(DecodeOutcome::Truncated, name(field) + " needs " + std::to_string(need) +
                                               " bytes at offset " + std::to_string(pos_) + ", " +
                                               std::to_string(left()) + " left");
   }
@@ -122,11 +124,30 @@ class Cursor {
     return s;
   }
 
+  friend class Nest;
   const uint8_t* p_;
   std::size_t size_;
+  std::string prefix_;  // the nested field being walked, "markers[2]."
   std::size_t pos_ = 0;
   const char* type_;
   DecodeOutcome outcome_;
+};
+
+// While alive, the cursor's reasons name fields inside a nested type:
+// Nest n(c, "markers", i) gives "tracked_pose_t.markers[2].score".
+class Nest {
+ public:
+  Nest(Cursor& c, const char* field) : c_(c), saved_(c.prefix_.size()) { c.prefix_ += std::string(field) + "."; }
+  Nest(Cursor& c, const char* field, int32_t i) : c_(c), saved_(c.prefix_.size()) {
+    c.prefix_ += std::string(field) + "[" + std::to_string(i) + "].";
+  }
+  ~Nest() { c_.prefix_.resize(saved_); }
+  Nest(const Nest&) = delete;
+  Nest& operator=(const Nest&) = delete;
+
+ private:
+  Cursor& c_;
+  std::size_t saved_;
 };
 
 // Runs the five steps for a top-level decode of Msg. `walk(Cursor&)` steps

@@ -46,12 +46,17 @@ bool walk_command2(Cursor& c) {
          c.skip("stop_time_allowed", kI) && options(c);
 }
 
+bool nested_command2(Cursor& c) {
+  Nest n(c, "cmd");
+  return walk_command2(c);
+}
+
 bool walk_sheriff_cmd2(Cursor& c) {
-  return walk_command2(c) && c.skip("desired_runid", kI) && c.skip("force_quit", kB) && c.skip("sheriff_id", kI);
+  return nested_command2(c) && c.skip("desired_runid", kI) && c.skip("force_quit", kB) && c.skip("sheriff_id", kI);
 }
 
 bool walk_deputy_cmd2(Cursor& c) {
-  return walk_command2(c) && c.skip("pid,actual_runid,exit_code,cpu_usage", kI, 4) &&
+  return nested_command2(c) && c.skip("pid,actual_runid,exit_code,cpu_usage", kI, 4) &&
          c.skip("mem_vsize_bytes,mem_rss_bytes", kD, 2) && c.skip("sheriff_id", kI);
 }
 
@@ -60,8 +65,10 @@ bool walk_orders2(Cursor& c) {
   if (!c.skip("utime", kD) || !c.string("host", kMaxNameBytes) || !c.string("sheriff_name", kMaxNameBytes) ||
       !c.count("ncmds", kMaxCommands, kMinCommand + 2 * kI + kB, &n))
     return false;
-  for (int32_t i = 0; i < n; ++i)
+  for (int32_t i = 0; i < n; ++i) {
+    Nest cmd(c, "cmds", i);
     if (!walk_sheriff_cmd2(c)) return false;
+  }
   return options(c);
 }
 
@@ -71,8 +78,10 @@ bool walk_info2(Cursor& c) {
       !c.skip("phys_mem_total_bytes,phys_mem_free_bytes,swap_total_bytes,swap_free_bytes", kD, 4) ||
       !c.count("ncmds", kMaxCommands, kMinCommand + 5 * kI + 2 * kD, &n))
     return false;
-  for (int32_t i = 0; i < n; ++i)
+  for (int32_t i = 0; i < n; ++i) {
+    Nest cmd(c, "cmds", i);
     if (!walk_deputy_cmd2(c)) return false;
+  }
   return options(c);
 }
 

@@ -101,8 +101,10 @@ bool walk_image(Cursor& c) {
   if (!c.skip("data", kB, static_cast<std::size_t>(size)) ||
       !c.count("nmetadata", kMaxMetadata, kStr + kI, &nmetadata))
     return false;
-  for (int32_t i = 0; i < nmetadata; ++i)
+  for (int32_t i = 0; i < nmetadata; ++i) {
+    Nest n(c, "metadata", i);
     if (!walk_image_metadata(c)) return false;
+  }
   return true;
 }
 
@@ -173,8 +175,12 @@ bool walk_sim_scenario(Cursor& c) {
 }
 
 bool walk_sim_control(Cursor& c) {
-  return c.skip("utime", kD) && c.skip("command", kB) && c.skip("seed", kD) && walk_sim_scenario(c) &&
-         c.skip("nsteps", kI);
+  if (!c.skip("utime", kD) || !c.skip("command", kB) || !c.skip("seed", kD)) return false;
+  {
+    Nest n(c, "scenario");
+    if (!walk_sim_scenario(c)) return false;
+  }
+  return c.skip("nsteps", kI);
 }
 
 bool walk_sim_status(Cursor& c) {
@@ -187,28 +193,39 @@ bool walk_sim_status(Cursor& c) {
 bool walk_sim_truth(Cursor& c) {
   int32_t n = 0, ncontacts = 0;
   if (!c.skip("utime,frame_utime", kD, 2)) return false;
-  for (int i = 0; i < 6; ++i)  // wMo wMh wMe wMm wMc wMt
+  for (const char* pose : {"wMo", "wMh", "wMe", "wMm", "wMc", "wMt"}) {
+    Nest n(c, pose);
     if (!walk_pose(c)) return false;
+  }
   if (!c.count("num_joints", kMaxJoints, kStr + 3 * kD, &n) || !strings(c, "name", n, kMaxNameBytes) ||
       !c.skip("position", kD, static_cast<std::size_t>(n)) || !c.skip("velocity", kD, static_cast<std::size_t>(n)) ||
       !c.skip("calibration_offset", kD, static_cast<std::size_t>(n)) ||
       !c.count("ncontacts", kMaxContacts, 2 * kStr + 7 * kD, &ncontacts))
     return false;
-  for (int32_t i = 0; i < ncontacts; ++i)
+  for (int32_t i = 0; i < ncontacts; ++i) {
+    Nest n(c, "contacts", i);
     if (!walk_contact(c)) return false;
+  }
   return true;
 }
 
 bool walk_tracked_pose(Cursor& c) {
   int32_t n = 0;
   if (!c.skip("utime,source_utime", kD, 2) || !c.skip("status", kB) || !c.string("reason", kMaxTextBytes) ||
-      !c.string("parent_frame", kMaxNameBytes) || !c.string("child_frame", kMaxNameBytes) || !walk_pose(c) ||
-      !c.skip("reprojection_error", kD) || !c.skip("nfeatures,nfeatures_edge,nfeatures_klt", kI, 3) ||
+      !c.string("parent_frame", kMaxNameBytes) || !c.string("child_frame", kMaxNameBytes))
+    return false;
+  {
+    Nest pose(c, "pose");
+    if (!walk_pose(c)) return false;
+  }
+  if (!c.skip("reprojection_error", kD) || !c.skip("nfeatures,nfeatures_edge,nfeatures_klt", kI, 3) ||
       !c.skip("processing_us", kD) || !c.string("detector", kMaxNameBytes) ||
       !c.count("nmarkers", kMaxMarkers, kI + 6 * kD, &n))
     return false;
-  for (int32_t i = 0; i < n; ++i)
+  for (int32_t i = 0; i < n; ++i) {
+    Nest m(c, "markers", i);
     if (!walk_marker_detection(c)) return false;
+  }
   return true;
 }
 

@@ -231,16 +231,13 @@ int main(int argc, char** argv) {
     tb.set_camera(camera);
     ta.set_camera(camera);
     for (int i = job; i < singles; i += jobs) {
-      std::mt19937_64 rng(seed * 1000003ull + static_cast<uint64_t>(i));
-      std::uniform_real_distribution<double> U(0, 1);
       Frame& f = single[static_cast<std::size_t>(i)];
       f.index = i;
-      f.distance = 0.2 + 0.4 * U(rng);
-      const double tilt = 60 * kDeg * U(rng);
-      f.tilt_deg = tilt / kDeg;
-      const double u = W * U(rng), v = H * U(rng), az = 2 * M_PI * U(rng), roll = 2 * M_PI * U(rng);
-      const vpHomogeneousMatrix cMm = bench::plate_pose_on_ray(renderer, u, v, f.distance, tilt, az, roll);
-      const bench::PlateAppearance a = bench::random_appearance(rng);
+      const bench::RandomView view = bench::random_single_view(renderer, seed, i);
+      f.distance = view.distance;
+      f.tilt_deg = view.tilt / kDeg;
+      const vpHomogeneousMatrix& cMm = view.cMm;
+      const bench::PlateAppearance& a = view.appearance;
       tb.reset();
       ta.reset();
       run_frame(f, cMm, a, tb, ta);

@@ -685,11 +685,21 @@ std::string to_json(const std::vector<CaseResult>& rs, const Options& o, const s
 std::string to_markdown(const std::vector<CaseResult>& rs, const Options& o, const std::string& command, double run_s,
                         const std::string& source) {
   std::ostringstream m;
-  m << "### Load: 640x480 images through LCM\n\n";
-  m << "One publisher process, " << o.subscribers << " subscriber processes receiving through `LcmNode` and converting "
-    << "every frame to a `cv::Mat`; " << json_num(o.duration, 0) << " s per case, " << json_num(o.fps, 0)
-    << " fps on loopback, " << json_num(o.veth_fps, 0) << " fps across the veth; MJPEG is OpenCV `imencode` at quality "
-    << o.jpeg_quality << ". Image: " << source << ", with per-frame noise (sigma 2). Latency: publisher's stamp "
+  bool loopback = false, veth = false, mjpeg = false;
+  for (const auto& r : rs) {
+    (r.c.veth ? veth : loopback) = true;
+    mjpeg = mjpeg || r.c.format == "mjpeg";
+  }
+  std::string rates;
+  if (loopback) rates += json_num(o.fps, 0) + " fps on loopback";
+  if (veth)
+    rates += std::string(loopback ? ", " : "") + json_num(o.veth_fps, 0) +
+             " fps across a veth between two network namespaces (publisher in one, subscribers in the other)";
+  m << "Command (" << json_num(run_s, 0) << " s): `" << command << "`\n\n";
+  m << "One publisher process, " << o.subscribers << " subscriber processes receiving 640x480 frames through `LcmNode` "
+    << "and converting every frame to a `cv::Mat`; " << json_num(o.duration, 0) << " s per case, " << rates << ".";
+  if (mjpeg) m << " MJPEG is OpenCV `imencode` at quality " << o.jpeg_quality << ".";
+  m << " Image: " << source << ", with per-frame noise (sigma 2). Latency: the publisher's stamp "
     << "(before encoding) to the subscriber's handler. Lost: frames missing from each subscriber's sequence, summed "
     << "over subscribers (loss % of frames x subscribers). CPU in cores (1.0 = one core busy). Host: "
     << sysconf(_SC_NPROCESSORS_ONLN) << " cores, net.core.rmem_default " << read_long("/proc/sys/net/core/rmem_default", -1)
@@ -716,12 +726,11 @@ std::string to_markdown(const std::vector<CaseResult>& rs, const Options& o, con
   m << "\n*default*: `recv_buf_size` is half of net.core.rmem_default, so the socket has what one that never sets "
        "SO_RCVBUF gets (the kernel doubles the value asked and reports the double); *raised*: the project's 8 MiB "
        "(`LcmNode`'s default), granted only up to net.core.rmem_max, which `./vsgrasp setup` raises to 8 MiB. "
-       "Across the veth the URL needs `ttl=1`: with the project's default `ttl=0` no datagram leaves its network "
-       "namespace. *host busy*: all CPU time on the host during the case, in cores; *others*: the part not spent by "
+       "Across the veth the URL needs `ttl=1` (or more): with the project's default `ttl=0` no datagram leaves "
+       "its network namespace. *host busy*: all CPU time on the host during the case, in cores; *others*: the part not spent by "
        "the bench's processes. *kernel drops*: UDP datagrams (LCM fragments) the kernel dropped for a full receive "
        "buffer in the subscribers' network namespace during the case (`/proc/net/snmp` RcvbufErrors; on loopback "
-       "this counts every process on the host).\n\n";
-  m << "Command (" << json_num(run_s, 0) << " s): `" << command << "`\n";
+       "this counts every process on the host).\n";
   return m.str();
 }
 
@@ -823,9 +832,19 @@ int main(int argc, char** argv) {
   const double run_s = seconds_since(t0);
   const std::string json = to_json(results, o, command, run_s, source);
   std::fputs(json.c_str(), stdout);
-  if (!o.json_file.empty()) std::ofstream(o.json_file) << json;
-  if (!o.md_file.empty()) std::ofstream(o.md_file) << to_markdown(results, o, command, run_s, source);
   bool ok = true;
+  auto write = [&](const std::string& path, const std::string& text) {
+    if (path.empty()) return;
+    std::ofstream f(path);
+    f << text;
+    f.close();
+    if (!f) {
+      std::fprintf(stderr, "vsgrasp-lcm-load-bench: cannot write %s: %s\n", path.c_str(), std::strerror(errno));
+      ok = false;
+    }
+  };
+  write(o.json_file, json);
+  write(o.md_file, to_markdown(results, o, command, run_s, source));
   for (const auto& r : results)
     if (!r.error.empty() && r.error.rfind("skipped", 0) != 0) ok = false;
   return ok ? 0 : 1;

@@ -324,4 +324,16 @@ vpHomogeneousMatrix plate_pose_on_ray(const PlateRenderer& r, double u, double v
   return M;
 }
 
+RandomView random_single_view(const PlateRenderer& r, uint64_t seed, int index) {
+  std::mt19937_64 rng(seed * 1000003ull + static_cast<uint64_t>(index));
+  std::uniform_real_distribution<double> U(0, 1);
+  RandomView v;
+  v.distance = 0.2 + 0.4 * U(rng);
+  v.tilt = 60 * M_PI / 180 * U(rng);
+  const double u = r.camera().width * U(rng), w = r.camera().height * U(rng), az = 2 * M_PI * U(rng), roll = 2 * M_PI * U(rng);
+  v.cMm = plate_pose_on_ray(r, u, w, v.distance, v.tilt, az, roll);
+  v.appearance = random_appearance(rng);
+  return v;
+}
+
 }  // namespace vsgrasp::bench

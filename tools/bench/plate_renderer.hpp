@@ -79,4 +79,14 @@ PlateAppearance random_appearance(std::mt19937_64& rng, double occluder_probabil
 vpHomogeneousMatrix plate_pose_on_ray(const PlateRenderer& r, double u, double v, double d, double tilt, double azimuth,
                                       double roll);
 
+// One frame of the benchmark's single-frame set: distance 0.2-0.6 m, tilt
+// 0-60 deg (uniform in angle), any azimuth and roll, the plate centre
+// anywhere in the image, a random appearance (occluder 1 in 10).
+struct RandomView {
+  vpHomogeneousMatrix cMm;
+  PlateAppearance appearance;
+  double distance = 0, tilt = 0;
+};
+RandomView random_single_view(const PlateRenderer& r, uint64_t seed, int index);
+
 }  // namespace vsgrasp::bench

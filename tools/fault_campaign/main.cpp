@@ -32,8 +32,13 @@ int main(int argc, char** argv) {
   base.procman_cfg = VSGRASP_FC_PROCMAN_CFG;
   std::string out = "/tmp/vsgrasp-fault-campaign-" + std::to_string(getpid());
   std::string report_md, json_file;
+  std::vector<std::string> realtime_processes = {"servo"};
   app.add_option("--processes", processes, "procman commands to kill")->delimiter(',')->capture_default_str();
   app.add_option("--stages", stages, "servo states to kill them in")->delimiter(',')->capture_default_str();
+  app.add_option("--realtime-processes", realtime_processes,
+                 "also kill these with the simulator in real time (the watchdog's case); 'none' for none")
+      ->delimiter(',')
+      ->capture_default_str();
   app.add_option("--kill-after", base.kill_after_s, "robot seconds in the stage before the kill")->capture_default_str();
   app.add_option("--seed", base.seed, "vsgrasp-grasp --reset --seed")->capture_default_str();
   app.add_option("--bin", base.bin_dir, "vsgrasp binaries")->capture_default_str();
@@ -51,20 +56,32 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<FaultTrialResult> results;
   int k = 0;
+  struct Plan {
+    std::string process, stage;
+    bool realtime;
+  };
+  std::vector<Plan> plan;
   for (const auto& stage : stages)
-    for (const auto& p : processes) {
-      if (shutdown_requested()) break;
+    for (const auto& p : processes) plan.push_back({p, stage, false});
+  for (const auto& stage : stages)
+    for (const auto& p : realtime_processes)
+      if (p != "none") plan.push_back({p, stage, true});
+  for (const auto& [p, stage, realtime] : plan) {
+    if (shutdown_requested()) break;
+    {
       FaultTrialConfig c = base;
       c.process = p;
       c.stage = stage;
-      c.run_dir = out + "/" + std::to_string(k) + "-" + p + "-" + stage;
+      c.realtime = realtime;
+      c.run_dir = out + "/" + std::to_string(k) + "-" + p + "-" + stage + (realtime ? "-realtime" : "");
       c.lcm_url = "udpm://239.255.76.67:" + std::to_string(7300 + (getpid() % 100) * 4 + (k % 4)) + "?ttl=0";
       ++k;
-      log_info("trial ", k, ": kill -9 ", p, " in ", stage);
+      log_info("trial ", k, ": kill -9 ", p, " in ", stage, realtime ? " (simulator in real time)" : "");
       FaultTrialResult r = run_fault_trial(c);
       log_info("  ", r.error.empty() ? r.recovery : r.error, "; ", r.outcome);
       results.push_back(std::move(r));
     }
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string md = to_markdown(results, cmd.str(), wall);
   std::fputs(md.c_str(), stdout);

@@ -185,8 +185,10 @@ bool HandTracker::ellipses_agree(const PlateObservation& obs, const std::vector<
 bool HandTracker::choose(const PlanarSolutions& both, PoseResult& pose) {
   const PoseResult& A = both.best;
   const PoseResult& B = both.second;
-  if (!B.ok || both.separation_rad < params_.harmless_separation_deg * M_PI / 180) {
-    pose = A;  // one solution, or two the servo cannot tell apart
+  if (!B.ok || both.separation_rad < params_.harmless_separation_deg * M_PI / 180 || A.rms_px > params_.max_reprojection_px) {
+    // One solution, two the servo cannot tell apart, or none that explains
+    // the image (the caller refuses it for its residual).
+    pose = A;
     return true;
   }
   const double ratio = B.rms_px / std::max(A.rms_px, params_.residual_floor_px);

@@ -37,6 +37,7 @@ std::string md_cell(std::string s) {
 
 std::string stopped_by(const FaultTrialResult& r) {
   if (r.config.process == "sim") return "n/a (the simulated robot went with it)";
+  if (r.recovery == "not interrupted") return "not needed (the servo went on)";
   if (!r.moving_at_kill) return "was still";
   std::string s = num(r.still_after_kill_ms, 0, "never") + " ms";
   if (r.watchdog_stops > 0) s += " (watchdog)";
@@ -48,14 +49,15 @@ std::string stopped_by(const FaultTrialResult& r) {
 
 std::string to_markdown(const std::vector<FaultTrialResult>& results, const std::string& command_line, double wall_s) {
   std::ostringstream o;
-  o << "| killed | in | respawn (s) | back on the bus (s) | robot still after the kill (ms robot time) | "
+  o << "| killed | in | simulator | respawn (s) | back on the bus (s) | robot still after the kill (ms robot time) | "
        "watchdog: last command to stop (ms robot time) | servo HOLD after (ms robot time) | recovery | "
        "time to recovery (s) | grasp |\n";
-  o << "|---|---|---|---|---|---|---|---|---|---|\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : results) {
-    o << "| " << r.config.process << " | " << r.config.stage << " | ";
+    o << "| " << r.config.process << " | " << r.config.stage << " | " << (r.config.realtime ? "real time" : "lockstep")
+      << " | ";
     if (!r.error.empty() && !r.killed) {
-      o << "| | | | | | | " << md_cell(r.error) << " |\n";
+      o << "| | | | | | | " << md_cell(r.error) << " |\n";  // the last column
       continue;
     }
     o << (r.respawned ? num(r.respawn_s, 2) : std::string(r.config.process == "sim" ? "not respawned" : "no")) << " | "
@@ -70,7 +72,12 @@ std::string to_markdown(const std::vector<FaultTrialResult>& results, const std:
        "back on the bus: to the new process's first message. Robot time is the simulator's clock (lockstep: it "
        "advances one frame per servo answer, or per second of wall time without one). The simulator is not "
        "respawned (procman.cfg has no auto_respawn for it: a new simulator is a new world, the box and the robot "
-       "back at their start), so killing it ends the trial: the client fails fast when SIM_STATUS stops.\n";
+       "back at their start), so killing it ends the trial: the client fails fast when SIM_STATUS stops. In lockstep a "
+       "dead servo also freezes the robot's clock (a frame per second of wall time), so the respawned servo's own "
+       "zero commands stop the robot before the 200 ms watchdog can: the real-time rows (procman.cfg with the "
+       "simulator's --lockstep taken out, as a real robot runs) show the watchdog at work. \"Not interrupted\": "
+       "the servo did not need that process in that stage (stage 1 ignores the hand; stage 2 uses the object pose "
+       "latched before it) and went on.\n";
   o << "\nProduced by (" << num(wall_s / 60.0, 1) << " min):\n\n```sh\n" << command_line << "\n```\n";
   return o.str();
 }
@@ -81,7 +88,7 @@ std::string to_json(const std::vector<FaultTrialResult>& results, const std::str
   for (std::size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
     o << "    {\"process\": " << json_str(r.config.process) << ", \"stage\": " << json_str(r.config.stage)
-      << ", \"seed\": " << r.config.seed << ", \"killed\": " << (r.killed ? "true" : "false")
+      << ", \"simulator\": " << json_str(r.config.realtime ? "realtime" : "lockstep") << ", \"seed\": " << r.config.seed << ", \"killed\": " << (r.killed ? "true" : "false")
       << ", \"kill_robot_s\": " << json_num(r.kill_sim_s, 2) << ", \"respawned\": " << (r.respawned ? "true" : "false")
       << ", \"respawn_s\": " << json_num(r.respawn_s, 3) << ", \"back_on_bus_s\": " << json_num(r.back_on_bus_s, 3)
       << ", \"moving_at_kill\": " << (r.moving_at_kill ? "true" : "false")

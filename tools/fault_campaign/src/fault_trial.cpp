@@ -188,7 +188,9 @@ FaultTrialResult run_fault_trial(const FaultTrialConfig& cfg) {
       r.servo_held = true;
       r.hold_after_kill_ms = static_cast<double>(m.utime - kill_robot_utime) * 1e-3;
     }
-    if (m.state != stage || m.boot_utime != boot) left_stage = true;
+    if (m.boot_utime != boot || m.state == S::STATE_HOLD || m.state == S::STATE_IDLE || m.state == S::STATE_FAILED ||
+        m.state == S::STATE_STOPPED)
+      left_stage = true;
     if (left_stage && !r.back_in_stage && rank(m.state) >= rank(stage)) {
       r.back_in_stage = true;
       r.recovery_s = after_kill();
@@ -197,7 +199,32 @@ FaultTrialResult run_fault_trial(const FaultTrialConfig& cfg) {
   });
 
   // The system under procman, as ./vsgrasp demo brings it up.
-  std::vector<std::string> pm_argv = {cfg.bin_dir + "/vsgrasp-procman", "--config", cfg.procman_cfg, "--lcm-url",
+  std::string config_file = cfg.procman_cfg;
+  if (cfg.realtime) {
+    // procman.cfg with the simulator's --lockstep taken out.
+    std::ifstream in(cfg.procman_cfg);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), out_text;
+    std::size_t pos = 0;
+    bool changed = false;
+    for (std::string line; pos < text.size();) {
+      const std::size_t nl = text.find('\n', pos);
+      line = text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos + 1);
+      pos = nl == std::string::npos ? text.size() : nl + 1;
+      const std::size_t at = line.find("/vsgrasp-sim --lockstep");
+      if (at != std::string::npos) {
+        line.erase(at + std::string("/vsgrasp-sim").size(), std::string(" --lockstep").size());
+        changed = true;
+      }
+      out_text += line;
+    }
+    if (!changed) {
+      r.error = "no 'vsgrasp-sim --lockstep' in " + cfg.procman_cfg;
+      return r;
+    }
+    config_file = cfg.run_dir + "/procman-realtime.cfg";
+    std::ofstream(config_file) << out_text;
+  }
+  std::vector<std::string> pm_argv = {cfg.bin_dir + "/vsgrasp-procman", "--config", config_file, "--lcm-url",
                                       cfg.lcm_url};
   for (const auto& p : simulated_processes()) {
     pm_argv.push_back("--start");
@@ -261,9 +288,15 @@ FaultTrialResult run_fault_trial(const FaultTrialConfig& cfg) {
     r.outcome = last_grasp_line(cfg.run_dir + "/grasp.log");
     if (r.outcome.empty()) r.outcome = "vsgrasp-grasp " + client.status_text();
   }
+  // The robot's stop may come after the client gave up: watch it a little longer.
+  if (killed && cfg.process != "sim")
+    spin_until([&] { return r.still_after_kill_ms >= 0; }, 10.0);
   r.success = r.client_exit == 0;
   if (!killed && r.error.empty()) r.error = "the servo never spent " + std::to_string(cfg.kill_after_s) + " s in " + cfg.stage;
-  if (killed && !r.back_in_stage) {
+  if (killed && !left_stage) {
+    r.recovery = "not interrupted";
+    r.recovery_s = 0;
+  } else if (killed && !r.back_in_stage) {
     r.recovery = r.client_exit >= 0 ? (r.success ? "finished" : "aborted") : "not recovered";
     if (r.client_exit >= 0) r.recovery_s = r.client_exit_after_kill_s;
   }

@@ -26,9 +26,14 @@ using namespace vsgrasp::hostile;
 
 namespace {
 
+// The command as typed, the program's path relative to the working folder
+// when it is inside it (build/bin/vsgrasp-hostile from the repository).
 std::string command_line(int argc, char** argv) {
-  std::string s;
-  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+  std::string program = argv[0];
+  const std::string cwd = std::filesystem::current_path().string() + "/";
+  if (program.rfind(cwd, 0) == 0) program = program.substr(cwd.size());
+  std::string s = program;
+  for (int i = 1; i < argc; ++i) s += " " + std::string(argv[i]);
   return s;
 }
 
@@ -101,7 +106,9 @@ int report_mode(const std::string& url, const std::string& md_path, const std::s
   bool all_ok = true;
 
   std::ostringstream md;
-  md << "### Hostile datagrams at the input boundary\n\n"
+  char secs[32];
+  std::snprintf(secs, sizeof secs, "%.0f", seconds);
+  md << "`" << cmd << "` (" << secs << " s; `./vsgrasp bench hostile` runs it):\n\n"
      << "Every case of the hostile battery (tools/hostile) on every channel each process subscribes to, "
      << "sent over a private LCM URL to the real process, one process at a time. \"Answers\" is a valid "
      << "message sent before and after the battery and the process's answer to it. Refused counts come from "
@@ -126,9 +133,7 @@ int report_mode(const std::string& url, const std::string& md_path, const std::s
     if (per_case.count(name)) md << "| " << name << " | " << per_case[name] << " |\n";
   md << "\nValid messages used as probes: ";
   for (std::size_t i = 0; i < results.size(); ++i) md << (i ? "; " : "") << results[i].binary << ": " << results[i].probe_name;
-  char secs[32];
-  std::snprintf(secs, sizeof secs, "%.0f", seconds);
-  md << ".\n\nProduced by `" << cmd << "` (" << secs << " s).\n";
+  md << ".\n";
 
   std::ostringstream js;
   js << "{\n  \"benchmark\": \"vsgrasp-hostile\",\n  \"command\": \"" << cmd << "\",\n  \"seconds\": " << secs

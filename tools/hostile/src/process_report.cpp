@@ -94,12 +94,13 @@ std::function<bool(LcmNode&, double)> tracker_probe(const std::string& out_chann
     img.width = 640, img.height = 480, img.row_stride = 640, img.pixelformat = image_t::PIXEL_FORMAT_GRAY;
     img.data.assign(640 * 480, 90), img.size = 640 * 480;
     const int64_t end = wall_utime() + static_cast<int64_t>(timeout_s * 1e6);
+    const int64_t since = *u + 1;  // a pose of any image of this probe (the newest is processed)
     while (wall_utime() < end) {
       *u += 66667;
       info.utime = img.utime = *u;
       node.publish("CAMERA_BOTTOM_INFO", info);
       node.publish("CAMERA_BOTTOM", img);
-      if (pump(node, [&] { return *last == *u; }, 1.0)) return true;
+      if (pump(node, [&] { return *last >= since; }, 2.0)) return true;
     }
     return false;
   };

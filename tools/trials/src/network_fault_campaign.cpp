@@ -129,6 +129,7 @@ ConditionResult summarise_condition(const FaultCondition& c, const std::vector<C
   if (r.n) r.hold_mean_s /= r.n;
   r.time_to_grasp_mean_s = ttg_n ? ttg / ttg_n : nan;
   r.rtf_mean = rtf_n ? rtf / rtf_n : nan;
+  r.load_mean = nan;  // the runner samples it
   return r;
 }
 

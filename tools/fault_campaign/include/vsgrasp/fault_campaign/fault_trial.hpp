@@ -21,6 +21,11 @@ struct FaultTrialConfig {
   std::string bin_dir;        // vsgrasp binaries
   std::string models_dir;
   std::string procman_cfg;
+  // false: procman.cfg as it is (lockstep simulator: robot time waits for the
+  // servo's answer, up to 1 s of wall time per frame, so a dead servo freezes
+  // the robot's clock). true: the same file with the simulator in real time,
+  // as a real robot runs on: what the watchdog is for.
+  bool realtime = false;
   std::string run_dir;        // this trial's logs
   std::string lcm_url;        // private
   double startup_timeout_s = 120;
@@ -48,7 +53,7 @@ struct FaultTrialResult {
   bool servo_restarted = false;        // SERVO_STATUS.boot_utime changed
   bool back_in_stage = false;          // the servo was in the stage (or beyond) again after the kill
   double recovery_s = -1;              // wall s from the kill to back in the stage, or to the client's exit
-  std::string recovery;                // "resumed", "aborted", "not recovered"
+  std::string recovery;                // "resumed", "aborted", "not interrupted", "not recovered"
   int client_exit = -1;                // vsgrasp-grasp's exit code
   double client_exit_after_kill_s = -1;  // wall
   std::string outcome;                 // the client's last line
