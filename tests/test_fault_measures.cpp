@@ -145,6 +145,9 @@ TEST(TrialRecorderFaults, CountersOverTheTrialHoldsAndRealTimeFactor) {
   const TrialRecord& t = r.record();
   EXPECT_EQ(format_stale_by_state(t), "ACQUIRE:1;BASE_APPROACH:1");
   EXPECT_EQ(stale_in_vision_states(t), 1);
+  // ARM_PREPARE moves on the nominal model after its look: not a vision state.
+  EXPECT_EQ(stale_in_vision_states("ACQUIRE:2;ARM_PREPARE:3;ARM_SERVO:1;BASE_APPROACH:4;LIFT:7"), 5);
+  EXPECT_EQ(stale_in_vision_states(""), 0);
   EXPECT_EQ(t.holds, 2);
   EXPECT_NEAR(stage_seconds(t, "HOLD"), 0.75, 1e-9);
   EXPECT_EQ(t.stale_commands, 2);

@@ -192,14 +192,17 @@ TEST_F(TwoHosts, GraspSucceedsAcrossTheLink) {
   const auto grasp_deadline = clk::now() + 480s;
   std::string grasp_line;
   while (grasp.running() && clk::now() < grasp_deadline) {
-    if (grasp.read_line(line, 200ms) && line.find("GRASP ") != std::string::npos) grasp_line = line;
+    // Its verdict: "GRASP SUCCEEDED: ..." or "GRASP FAILED: ..." (log lines name the GRASP state too).
+    if (grasp.read_line(line, 200ms) && (line.rfind("GRASP SUCCEEDED", 0) == 0 || line.rfind("GRASP FAILED", 0) == 0))
+      grasp_line = line;
     drain(sheriff);
     keep_up();
   }
   const int grasp_rc = grasp.wait(30s);
-  if (grasp_line.empty() && grasp.output().find("GRASP ") != std::string::npos) {
-    const auto p = grasp.output().find("GRASP ");
-    grasp_line = grasp.output().substr(p, grasp.output().find('\n', p) - p);
+  for (const char* verdict : {"\nGRASP SUCCEEDED", "\nGRASP FAILED"}) {
+    const auto p = grasp.output().find(verdict);
+    if (grasp_line.empty() && p != std::string::npos)
+      grasp_line = grasp.output().substr(p + 1, grasp.output().find('\n', p + 1) - p - 1);
   }
   const std::string drops = "robot: " + drops_in(pair_->a()) + "; computer: " + drops_in(pair_->b());
   EXPECT_EQ(grasp_rc, 0) << grasp.output() << "\n" << drops << "\n" << sheriff.output();

@@ -272,6 +272,9 @@ FaultTrialResult run_fault_trial(const FaultTrialConfig& cfg) {
       killed = true;
       r.killed = true;
       kill_wall = Clock::now();
+      // Without the simulator there is no robot: the trial can only end (the
+      // servo's sim clock stops with it, so the servo itself sees nothing go stale).
+      if (cfg.process == "sim") left_stage = true;
       kill_robot_utime = robot_utime;
       watchdog_at_kill = watchdog_total;
       r.kill_sim_s = static_cast<double>(robot_utime - start_utime) * 1e-6;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "vsgrasp/trials/json_summary.hpp"
+#include "vsgrasp/trials/trial_record.hpp"
 
 namespace vsgrasp::trials {
 
@@ -99,12 +100,12 @@ ConditionResult summarise_condition(const FaultCondition& c, const std::vector<C
     if (hold > 0 || num(row, "holds") > 0) ++r.trials_with_hold;
     for (auto [key, dst] : {std::pair<const char*, int64_t*>{"stale_commands", &r.stale_commands},
                             {"late_commands", &r.late_commands},
-                            {"stale_vision_commands", &r.stale_vision_commands},
                             {"watchdog_stops", &r.watchdog_stops}}) {
       const double v = num(row, key);
       if (std::isfinite(v)) *dst += static_cast<int64_t>(v);
     }
     auto it = row.find("stale_by_state");
+    if (it != row.end()) r.stale_vision_commands += stale_in_vision_states(it->second);
     if (it != row.end() && !it->second.empty()) {
       std::stringstream ss(it->second);
       std::string item;

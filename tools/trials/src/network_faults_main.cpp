@@ -38,6 +38,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--out", out, "output folder (one subfolder per condition, faults.md, faults.json)")->required();
   app.add_option("--conditions", only, "only these conditions (loss0, loss5, loss20, delay50, delay150)")->delimiter(',');
+  bool summarise_only = false;
+  app.add_flag("--summarise-only", summarise_only,
+               "do not run: make the table again from OUT/<condition>/trials.csv of an earlier run");
   app.add_option("--bin-dir", bin_dir, "folder of vsgrasp-trials (default: next to this executable, then $PATH)");
   try {
     app.parse(argc, argv);
@@ -82,6 +85,28 @@ int main(int argc, char** argv) {
   for (const auto& c : conditions) {
     if (shutdown_requested()) break;
     const fs::path dir = fs::path(out) / c.name;
+    if (summarise_only) {
+      std::vector<CsvRow> rows;
+      try {
+        std::ifstream f(dir / "trials.csv");
+        rows = read_csv(f);
+      } catch (const std::exception& e) {
+        log_error(c.name, ": ", e.what());
+      }
+      ConditionResult r = summarise_condition(c, rows);
+      for (int j = 0; j < p.jobs; ++j) {
+        std::ifstream f(dir / "logs" / ("job" + std::to_string(j)) / "relay_stats.json");
+        std::stringstream ss;
+        ss << f.rdbuf();
+        add_relay_channel(ss.str(), "CAMERA_BOTTOM", &r.image);
+        add_relay_channel(ss.str(), "ARM_COMMAND", &r.arm_command);
+      }
+      r.wall_s = std::numeric_limits<double>::quiet_NaN();
+      std::ifstream meta(fs::path(out) / (c.name + ".row"));
+      meta >> r.wall_s >> r.load_mean;
+      results.push_back(r);
+      continue;
+    }
     fs::remove_all(dir, ec);
     fs::create_directories(dir, ec);
     const auto argv_c = condition_trials_argv(trials_bin, c, p, dir.string());
@@ -128,9 +153,23 @@ int main(int argc, char** argv) {
     log_info(c.label, ": ", r.successes, " of ", r.n, " successes, ", r.stale_vision_commands, " stale-acted commands in vision states (",
              r.stale_commands, " in all), ",
              r.wall_s, " s wall, load ", r.load_mean, " (", child.status_text(), ")");
+    std::ofstream(fs::path(out) / (c.name + ".row")) << r.wall_s << " " << r.load_mean << "\n";
     results.push_back(r);
   }
+  if (summarise_only) {
+    // Wall time and load come from the run's own records (unknown: "-").
+    std::ifstream meta(fs::path(out) / "campaign.wall");
+    double w = std::numeric_limits<double>::quiet_NaN();
+    meta >> w;
+    const std::string md = fault_table_markdown(results, p, cmd.str() + " --summarise-only", w);
+    std::cout << md;
+    std::ofstream(fs::path(out) / "faults.md") << md;
+    std::ofstream js(fs::path(out) / "faults.json");
+    write_fault_table_json(js, results, p, cmd.str() + " --summarise-only", w);
+    return 0;
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!summarise_only) std::ofstream(fs::path(out) / "campaign.wall") << wall << "\n";
   const std::string md = fault_table_markdown(results, p, cmd.str(), wall);
   std::cout << md;
   std::ofstream(fs::path(out) / "faults.md") << md;

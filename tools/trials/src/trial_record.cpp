@@ -1,6 +1,7 @@
 #include "vsgrasp/trials/trial_record.hpp"
 
 #include <cctype>
+#include <cstdlib>
 
 #include "vsgrasp/sim_status_t.hpp"
 
@@ -11,6 +12,23 @@ int64_t stale_in_vision_states(const TrialRecord& r) {
   for (const auto& [state, count] : r.stale_by_state)
     for (const char* v : kVisionStates)
       if (state == v) n += count;
+  return n;
+}
+
+int64_t stale_in_vision_states(const std::string& list) {
+  int64_t n = 0;
+  std::size_t start = 0;
+  while (start < list.size()) {
+    std::size_t end = list.find(';', start);
+    if (end == std::string::npos) end = list.size();
+    const std::string item = list.substr(start, end - start);
+    const std::size_t colon = item.rfind(':');
+    if (colon != std::string::npos)
+      for (const char* v : kVisionStates)
+        if (item.compare(0, colon, v) == 0 && std::char_traits<char>::length(v) == colon)
+          n += std::atoll(item.c_str() + colon + 1);
+    start = end + 1;
+  }
   return n;
 }
 

@@ -58,13 +58,18 @@ struct TrialRecord {
   // stale_commands by the servo state of the last SERVO_STATUS before the
   // SIM_STATUS that counted them (exact within a state, +-1 cycle at a
   // transition). Only the states that act on vision (kVisionStates) must
-  // never have any: ACQUIRE's head sweep, GRASP and LIFT move without it.
+  // never have any: ACQUIRE's head sweep, ARM_PREPARE after its look (the
+  // head to the taught angles and the arm along waypoints on the nominal
+  // model, the object latched), GRASP and LIFT move without new images.
   std::vector<std::pair<std::string, int64_t>> stale_by_state;
   std::vector<CycleSample> cycles;
 };
 
-// The servo states whose commands are computed from the trackers' poses.
-constexpr std::array<const char*, 3> kVisionStates = {"BASE_APPROACH", "ARM_PREPARE", "ARM_SERVO"};
+// The servo states whose commands are computed from the trackers' poses of
+// the cycle: the two PBVS stages.
+constexpr std::array<const char*, 2> kVisionStates = {"BASE_APPROACH", "ARM_SERVO"};
+// kVisionStates' counts in a "STATE:n;STATE:n" list (format_stale_by_state).
+int64_t stale_in_vision_states(const std::string& stale_by_state);
 // stale_commands counted in kVisionStates.
 int64_t stale_in_vision_states(const TrialRecord& r);
 // "ACQUIRE:3;LIFT:1" ("" when none).
