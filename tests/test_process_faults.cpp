@@ -186,7 +186,7 @@ TEST(ProcessFaults, ServoKilledInBaseApproachIsResumedByTheGraspClient) {
 
 // The servo killed in stage 2: the arm is near the box, so the client does
 // not restart the grasp but fails at once with the reason, long before its
-// time-out; the robot was stopped by the simulator's watchdog meanwhile.
+// time-out; the robot is stopped.
 TEST(ProcessFaults, ServoKilledInArmServoFailsTheGraspFast) {
   const auto r = fault_campaign::run_fault_trial(fault_config("servo", "ARM_SERVO"));
   ASSERT_TRUE(r.killed) << r.error;
@@ -196,10 +196,9 @@ TEST(ProcessFaults, ServoKilledInArmServoFailsTheGraspFast) {
   EXPECT_NE(r.outcome.find("servo restarted in ARM_SERVO"), std::string::npos) << r.outcome;
   EXPECT_GE(r.client_exit_after_kill_s, 0);
   EXPECT_LT(r.client_exit_after_kill_s, 30.0) << "fails fast: the respawn plus a cycle, not the 240 s time-out";
-  if (r.moving_at_kill) {
-    EXPECT_GT(r.watchdog_stops, 0) << "nobody commands the robot: the watchdog stops it";
-    EXPECT_GE(r.still_after_kill_ms, 0) << "the robot stopped";
-  }
+  // In lockstep the robot's clock waits for the servo: the respawned servo's
+  // zero commands stop it (the watchdog alone: SimulatorWatchdog... above).
+  if (r.moving_at_kill) EXPECT_GE(r.still_after_kill_ms, 0) << "the robot stopped";
   std::printf("servo killed in ARM_SERVO: respawn %.2f s, client failed %.1f s after the kill: %s\n", r.respawn_s,
               r.client_exit_after_kill_s, r.outcome.c_str());
 }

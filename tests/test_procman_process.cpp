@@ -256,8 +256,8 @@ TEST(ProcmanProcess, StopKillsAnEscapedGrandchildButNotAPidThatNowNamesAnotherPr
   }));
   // seen while its parent lives: recorded with its start time
   ASSERT_TRUE(poll_until(t, 10, [&] {
-    t.update_usage();
-    return recorded(c, grandchild);
+    t.update_usage();  // (once it has run setsid: the same process after its exec)
+    return getsid(grandchild) == grandchild && recorded(c, grandchild);
   }));
   const ProcessIdentity escaped = identify(grandchild);
   ASSERT_NE(escaped.pid, 0);
@@ -310,8 +310,8 @@ TEST(ProcmanProcess, StopDoesNotSignalAProcessThatReusedARecordedPid) {
     return (in >> grandchild) && grandchild > 0;
   }));
   ASSERT_TRUE(poll_until(t, 10, [&] {
-    t.update_usage();
-    return recorded(c, grandchild);
+    t.update_usage();  // (once it has run setsid: the same process after its exec)
+    return getsid(grandchild) == grandchild && recorded(c, grandchild);
   }));
   { std::ofstream(go) << "go"; }
   ASSERT_TRUE(poll_until(t, 10, [&] {

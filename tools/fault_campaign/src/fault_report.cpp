@@ -50,7 +50,7 @@ std::string stopped_by(const FaultTrialResult& r) {
 std::string to_markdown(const std::vector<FaultTrialResult>& results, const std::string& command_line, double wall_s) {
   std::ostringstream o;
   o << "| killed | in | simulator | respawn (s) | back on the bus (s) | robot still after the kill (ms robot time) | "
-       "watchdog: last command to stop (ms robot time) | servo HOLD after (ms robot time) | recovery | "
+       "servo killed: its last command to the robot still (ms robot time) | servo HOLD after (ms robot time) | recovery | "
        "time to recovery (s) | grasp |\n";
   o << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : results) {
@@ -62,8 +62,10 @@ std::string to_markdown(const std::vector<FaultTrialResult>& results, const std:
     }
     o << (r.respawned ? num(r.respawn_s, 2) : std::string(r.config.process == "sim" ? "not respawned" : "no")) << " | "
       << num(r.back_on_bus_s, 2) << " | " << stopped_by(r) << " | "
-      << (r.watchdog_stops > 0 ? num(r.watchdog_after_command_ms, 0) + " (" + std::to_string(r.watchdog_stops) + " gates)"
-                               : std::string("not needed"))
+      << (r.config.process != "servo"
+              ? std::string("servo still commanding")
+              : num(r.still_after_command_ms, 0, "never") + " ms to still, " + std::to_string(r.watchdog_stops) +
+                    " watchdog stops")
       << " | " << (r.servo_held ? num(r.hold_after_kill_ms, 0) : std::string(r.config.process == "servo" ? "n/a" : "no"))
       << " | " << r.recovery << " | " << num(r.recovery_s, 1) << " | " << (r.success ? "succeeded" : "failed") << ": "
       << md_cell(r.outcome) << " |\n";

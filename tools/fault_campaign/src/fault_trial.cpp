@@ -115,7 +115,7 @@ FaultTrialResult run_fault_trial(const FaultTrialConfig& cfg) {
   int64_t sim_utime = 0, robot_utime = 0, watchdog_total = 0, last_command_utime = 0;
   double robot_speed_joint = 0, robot_speed_base = 0;
   // The trial's progress.
-  bool killed = false, left_stage = false;
+  bool killed = false, left_stage = false, resumed_moving = false;
   int killed_pid = 0;
   int64_t boot = 0, start_utime = 0, stage_entry = 0, kill_robot_utime = 0, watchdog_at_kill = 0;
   Clock::time_point kill_wall{}, respawn_wall{};
@@ -152,7 +152,8 @@ FaultTrialResult run_fault_trial(const FaultTrialConfig& cfg) {
     robot_speed_joint = joint;
     robot_speed_base = base;
     const bool still = joint < cfg.still_joint && base < cfg.still_base;
-    if (killed && still && r.still_after_kill_ms < 0 && m.utime >= kill_robot_utime) {
+    // (until a resumed servo moves the robot again)
+    if (killed && still && r.still_after_kill_ms < 0 && m.utime >= kill_robot_utime && !resumed_moving) {
       r.still_after_kill_ms = static_cast<double>(m.utime - kill_robot_utime) * 1e-3;
       if (last_command_utime > 0) r.still_after_command_ms = static_cast<double>(m.utime - last_command_utime) * 1e-3;
     }
@@ -184,6 +185,7 @@ FaultTrialResult run_fault_trial(const FaultTrialConfig& cfg) {
       return;
     }
     if (m.boot_utime != boot && !r.servo_restarted) r.servo_restarted = true;
+    if (m.boot_utime != boot && m.state != S::STATE_IDLE) resumed_moving = true;
     if (m.state == S::STATE_HOLD && !r.servo_held && m.boot_utime == boot) {
       r.servo_held = true;
       r.hold_after_kill_ms = static_cast<double>(m.utime - kill_robot_utime) * 1e-3;

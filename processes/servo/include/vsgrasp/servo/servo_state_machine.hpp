@@ -64,7 +64,10 @@ class ServoStateMachine {
   // and counted). `now` is the servo's clock (sim or wall, us); an input
   // stamped more than kFutureBound after a known `now` is refused. The
   // caller checks every utime against its Clock before it calls these.
-  static constexpr int64_t kFutureBound = 1000000;  // us
+  // 2 s: a simulator reset starts the next episode 1 s later in sim time, and
+  // its first images may reach the servo before the ROBOT_STATE that moves
+  // the clock (on the wall clock, Clock's own 1 s bound is checked first).
+  static constexpr int64_t kFutureBound = 2000000;  // us
   std::string on_object_pose(const tracked_pose_t& m, int64_t now);
   std::string on_hand_pose(const tracked_pose_t& m, int64_t now);
   std::string on_robot_state(const joint_state_t& m, int64_t now);

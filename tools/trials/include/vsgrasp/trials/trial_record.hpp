@@ -56,8 +56,10 @@ struct TrialRecord {
   double real_time_factor = kNaN;
   int holds = 0;                // entries into HOLD (the time is stage_seconds(r, "HOLD"))
   // stale_commands by the servo state of the last SERVO_STATUS before the
-  // SIM_STATUS that counted them (exact within a state, +-1 cycle at a
-  // transition). Only the states that act on vision (kVisionStates) must
+  // SIM_STATUS that counted them: by arrival order, so a command computed
+  // less than the command channel's latency before a transition is counted
+  // in the next state (at +150 ms: ACQUIRE's last head commands show up in
+  // BASE_APPROACH). Only the states that act on vision (kVisionStates) must
   // never have any: ACQUIRE's head sweep, ARM_PREPARE after its look (the
   // head to the taught angles and the arm along waypoints on the nominal
   // model, the object latched), GRASP and LIFT move without new images.
