@@ -61,7 +61,7 @@ sim_status_t sim_at(double t, int64_t stale, int64_t late, int64_t watchdog, dou
 
 TEST(CommandGate, CountsMovingCommandsComputedFromStaleImages) {
   const auto model = RobotModel::load(test::source_path("models/pepper.urdf"));
-  sim::JointVelocityGate gate(*model, {"RShoulderPitch", "RElbowRoll"}, 12.0, 0.2);
+  vsgrasp::sim::JointVelocityGate gate(*model, {"RShoulderPitch", "RElbowRoll"}, 12.0, 0.2);
   const int64_t now = 50 * kSec;
   std::string why;
   EXPECT_TRUE(gate.accept(arm(now, now - kSec / 10, 0.3), now, &why));  // 100 ms old image: fresh
@@ -81,12 +81,12 @@ TEST(CommandGate, CountsMovingCommandsComputedFromStaleImages) {
   EXPECT_EQ(gate.counters().accepted, accepted);
   EXPECT_EQ(gate.counters().rejected, 0u);  // not a malformed message
   // A tighter bound counts more.
-  sim::JointVelocityGate tight(*model, {"RElbowRoll"}, 12.0, 0.2);
+  vsgrasp::sim::JointVelocityGate tight(*model, {"RElbowRoll"}, 12.0, 0.2);
   tight.set_stale_bound(0.05);
   EXPECT_TRUE(tight.accept(arm(now, now - kSec / 10, 0.3), now, &why));
   EXPECT_EQ(tight.counters().stale, 1u);
 
-  sim::BaseGate base;
+  vsgrasp::sim::BaseGate base;
   base_command_t b{};
   b.utime = now;
   b.source_utime = now - kSec / 2;
@@ -102,9 +102,9 @@ TEST(CommandGate, CountsMovingCommandsComputedFromStaleImages) {
 }
 
 TEST(CommandGate, SimStatusCarriesTheCounters) {
-  sim::SimulatorOptions o = sim::options_for_models(test::source_path("models"), true);
+  vsgrasp::sim::SimulatorOptions o = vsgrasp::sim::options_for_models(test::source_path("models"), true);
   o.camera = false;
-  sim::Simulator s(o, {});
+  vsgrasp::sim::Simulator s(o, {});
   for (int i = 0; i < 24; ++i) s.step();
   const int64_t now = s.utime();
   EXPECT_TRUE(s.on_arm_command(arm(now, now - kSec / 2, 0.2)));
@@ -119,9 +119,9 @@ TEST(CommandGate, SimStatusCarriesTheCounters) {
   EXPECT_EQ(st.stale_commands, 1);
   EXPECT_EQ(st.late_commands, 1);
   EXPECT_EQ(st.rejected_commands, 0);
-  sim::SimulatorOptions bad = o;
+  vsgrasp::sim::SimulatorOptions bad = o;
   bad.stale_bound = 0;
-  EXPECT_THROW(sim::Simulator(bad, {}), std::invalid_argument);
+  EXPECT_THROW(vsgrasp::sim::Simulator(bad, {}), std::invalid_argument);
 }
 
 TEST(TrialRecorderFaults, CountersOverTheTrialHoldsAndRealTimeFactor) {

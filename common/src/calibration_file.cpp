@@ -59,9 +59,22 @@ camera_info_t from_opencv(const std::string& path, const std::string& frame) {
     if (n.empty()) throw CameraModelError(path + ": key '" + std::string(key) + "' is missing");
     return n;
   };
+  // OpenCV allocates a matrix from its declared rows and cols before it reads
+  // the data: check them first (a hostile file declared 10^10 elements).
+  auto check_shape = [&](const char* key, int max_rows, int max_cols) {
+    const cv::FileNode n = fs[key];
+    if (n.empty() || !n.isMap()) return;
+    const cv::FileNode r = n["rows"], c = n["cols"];
+    const int rows = r.isInt() ? static_cast<int>(r) : -1, cols = c.isInt() ? static_cast<int>(c) : -1;
+    if (rows < 1 || cols < 1 || rows > max_rows || cols > max_cols)
+      throw CameraModelError(path + ": key '" + key + "' declares " + std::to_string(rows) + "x" + std::to_string(cols) +
+                             ", at most " + std::to_string(max_rows) + "x" + std::to_string(max_cols));
+  };
   cv::Mat K, D;
   int w = 0, h = 0;
   try {
+    check_shape("camera_matrix", 3, 3);
+    check_shape("distortion_coefficients", 14, 14);  // OpenCV's longest model has 14 coefficients
     need("camera_matrix") >> K;
     if (!fs["distortion_coefficients"].empty()) fs["distortion_coefficients"] >> D;
     need("image_width") >> w;

@@ -30,7 +30,7 @@ struct Picker {
 
 Scenario scenario_from_message(const sim_scenario_t& m, int64_t seed) {
   Scenario s;
-  Picker pick{m.randomise, std::mt19937_64(static_cast<uint64_t>(seed))};
+  Picker pick{m.randomise != 0, std::mt19937_64(static_cast<uint64_t>(seed))};
   // Ranges: the box near the table's edge, within the arm's reach of a robot
   // whose body (0.095 m leg column, torso corners 0.1 m ahead) stops at the
   // edge; any yaw (the hand grasps the 43 mm box at any yaw, see processes/README.md).

@@ -39,6 +39,7 @@ std::string stopped_by(const FaultTrialResult& r) {
   if (r.config.process == "sim") return "n/a (the simulated robot went with it)";
   if (r.recovery == "not interrupted") return "not needed (the servo went on)";
   if (!r.moving_at_kill) return "was still";
+  if (r.still_after_kill_ms < 0 && r.recovery == "resumed") return "resumed before it was still";
   std::string s = num(r.still_after_kill_ms, 0, "never") + " ms";
   if (r.watchdog_stops > 0) s += " (watchdog)";
   else if (r.servo_held) s += " (servo HOLD)";
@@ -79,7 +80,10 @@ std::string to_markdown(const std::vector<FaultTrialResult>& results, const std:
        "with a robot, ROBOT_STATE goes stale and it holds). In lockstep a "
        "dead servo also freezes the robot's clock (a frame per second of wall time), so the respawned servo's own "
        "zero commands stop the robot before the 200 ms watchdog can: the real-time rows (procman.cfg with the "
-       "simulator's --lockstep taken out, as a real robot runs) show the watchdog at work. \"Not interrupted\": "
+       "simulator's --lockstep taken out, as a real robot runs) show whether the watchdog had to act: a servo "
+       "respawned and on the bus within 200 ms stops the robot with its own zero commands first (the watchdog "
+       "column counts SIM_STATUS.watchdog_stops after the kill; the watchdog alone is measured by "
+       "tests/test_process_faults). \"Not interrupted\": "
        "the servo did not need that process in that stage (stage 1 ignores the hand; stage 2 uses the object pose "
        "latched before it) and went on.\n";
   o << "\nProduced by (" << num(wall_s / 60.0, 1) << " min):\n\n```sh\n" << command_line << "\n```\n";

@@ -193,7 +193,7 @@ FaultTrialResult run_fault_trial(const FaultTrialConfig& cfg) {
     if (m.boot_utime != boot || m.state == S::STATE_HOLD || m.state == S::STATE_IDLE || m.state == S::STATE_FAILED ||
         m.state == S::STATE_STOPPED)
       left_stage = true;
-    if (left_stage && !r.back_in_stage && rank(m.state) >= rank(stage)) {
+    if (left_stage && !r.back_in_stage && rank(m.state) >= rank(stage) && cfg.process != "sim") {
       r.back_in_stage = true;
       r.recovery_s = after_kill();
       r.recovery = "resumed";
