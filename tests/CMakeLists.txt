@@ -8,7 +8,9 @@ target_compile_definitions(vsgrasp_test_support PRIVATE
 
 # vsgrasp_add_test(NAME SOURCES... [LIBS ...]): one gtest binary, each TEST a ctest test.
 function(vsgrasp_add_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  # SERIAL: the test needs the host's loopback to itself (ctest RUN_SERIAL): UDP
+  # on loopback drops datagrams when other tests flood it, whatever the buffers.
+  cmake_parse_arguments(T "SERIAL" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE vsgrasp_test_support vsgrasp_common GTest::gtest_main ${T_LIBS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
@@ -17,13 +19,17 @@ function(vsgrasp_add_test name)
   endif()
   # VSGRASP_TEST_TIMEOUT_FACTOR (top CMakeLists.txt) stretches it for sanitized builds.
   math(EXPR T_TIMEOUT "${T_TIMEOUT} * ${VSGRASP_TEST_TIMEOUT_FACTOR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT})
+  if(T_SERIAL)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT} RUN_SERIAL TRUE)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT})
+  endif()
 endfunction()
 
 vsgrasp_add_test(test_lcmtypes SOURCES test_lcmtypes.cpp)
 vsgrasp_add_test(test_lcm_node SOURCES test_lcm_node.cpp)
 vsgrasp_add_test(test_checked_decode SOURCES test_checked_decode.cpp LIBS bot_procman_lcmtypes)
-vsgrasp_add_test(test_hostile_messages SOURCES test_hostile_messages.cpp
+vsgrasp_add_test(test_hostile_messages SERIAL SOURCES test_hostile_messages.cpp
   LIBS vsgrasp_hostile vsgrasp_servo vsgrasp_sim_physics TIMEOUT 300)
 add_dependencies(test_hostile_messages vsgrasp-hand-tracker vsgrasp-object-tracker vsgrasp-servo vsgrasp-sim
   vsgrasp-procman)
@@ -33,7 +39,7 @@ vsgrasp_add_test(test_config SOURCES test_config.cpp)
 
 add_executable(vsgrasp-test-lcm-peer helpers/lcm_peer.cpp)
 target_link_libraries(vsgrasp-test-lcm-peer PRIVATE vsgrasp_common)
-vsgrasp_add_test(test_two_process SOURCES test_two_process.cpp)
+vsgrasp_add_test(test_two_process SERIAL SOURCES test_two_process.cpp)
 add_dependencies(test_two_process vsgrasp-test-lcm-peer)
 
 # Java: a small subscriber compiled against lcm.jar and the generated jar.

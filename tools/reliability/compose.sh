@@ -18,24 +18,33 @@ OUT="$ROOT/docs/reliability.md"
 VSGRASP="$ROOT/vsgrasp"
 
 # section name -> the command that writes docs/reliability/NAME.md
+D=docs/reliability
 declare -A RUN=(
-  [hostile]="$VSGRASP bench hostile"
-  [hand-robust]="$VSGRASP bench hand-robust"
-  [fuzz]="$VSGRASP bench fuzz"
-  [sanitize]="$VSGRASP test --sanitize"
-  [faults]="$VSGRASP bench faults"
-  [kill]="$VSGRASP bench kill"
-  [two-hosts]="$VSGRASP bench two-hosts"
-  [lcm-load]="$VSGRASP bench lcm-load"
+  [hostile]="$VSGRASP bench hostile --report-md $D/hostile.md --json $D/hostile.json"
+  [hand-robust]="$VSGRASP bench hand-robust --report-md $D/hand-robust.md --json $D/hand-robust.json"
+  [fuzz]="$VSGRASP bench fuzz 60 --report-md $D/fuzz.md --json $D/fuzz.json"
+  [faults]="faults_section"
+  [kill]="$VSGRASP bench kill --report-md $D/kill.md --json $D/kill.json"
+  [two-hosts]="$VSGRASP bench two-hosts $D/two-hosts.md $D/two-hosts.json"
+  [lcm-load]="$VSGRASP bench lcm-load --report-md $D/lcm-load.md --json $D/lcm-load.json"
 )
-ORDER=(hostile hand-robust fuzz sanitize faults kill two-hosts lcm-load)
+ORDER=(hostile hand-robust fuzz faults kill two-hosts lcm-load)
+
+# The network-fault campaign writes its table into its run folder.
+faults_section() {
+  local out="$ROOT/build/runs/faults-reliability"
+  rm -rf "$out"
+  "$VSGRASP" bench faults --trials 10 --seed 100 --jobs 2 --out "$out"
+  cp "$out/faults.md" "$DOCS/faults.md"
+  cp "$out/faults.json" "$DOCS/faults.json"
+}
 
 run_section() {
   local name="$1"
   [ -n "${RUN[$name]:-}" ] || { echo "compose.sh: no section '$name' (have: ${ORDER[*]})" >&2; exit 2; }
   echo "[reliability] $name: ${RUN[$name]}" >&2
   # shellcheck disable=SC2086
-  ${RUN[$name]} >&2
+  (cd "$ROOT" && ${RUN[$name]} >&2)
 }
 
 while [ $# -gt 0 ]; do
