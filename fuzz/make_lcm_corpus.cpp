@@ -15,19 +15,6 @@ namespace {
 
 using namespace vsgrasp;
 
-camera_status_t camera_status() {
-  camera_status_t m;
-  m.utime = 1700000000000001;
-  m.state = camera_status_t::STATE_RECONNECTING;
-  m.source = "/dev/video0";
-  m.message = "device gone, retrying in 1 s";
-  m.frames = 1234;
-  m.decode_errors = 2;
-  m.reconnects = 1;
-  m.fps = 14.9;
-  return m;
-}
-
 bot_procman::command2_t command2() {
   bot_procman::command2_t c;
   c.exec_str = "vsgrasp-sim --lockstep";
@@ -112,7 +99,7 @@ bot_procman::discovery_t discovery() {
 // The seed of each type (the embedded types from their filled parents).
 image_t seed(const image_t*) { return fill::image(); }
 camera_info_t seed(const camera_info_t*) { return fill::camera_info(); }
-camera_status_t seed(const camera_status_t*) { return camera_status(); }
+camera_status_t seed(const camera_status_t*) { return fill::camera_status(); }
 tracked_pose_t seed(const tracked_pose_t*) { return fill::tracked_pose(); }
 joint_state_t seed(const joint_state_t*) { return fill::joint_state(); }
 joint_command_t seed(const joint_command_t*) { return fill::joint_command(); }

@@ -20,6 +20,7 @@
 #include "bot_procman/info2_t.hpp"
 #include "lcmtypes_fill.hpp"
 #include "servo_world.hpp"
+#include "support/lcm_pump.hpp"
 #include "support/test_support.hpp"
 #include "vsgrasp/common/clock.hpp"
 #include "vsgrasp/common/lcm_node.hpp"
@@ -34,15 +35,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-template <class Pred>
-bool pump(LcmNode& node, Pred done, double timeout_s) {
-  const int64_t end = wall_utime() + static_cast<int64_t>(timeout_s * 1e6);
-  while (!done()) {
-    if (wall_utime() > end) return false;
-    node.handle(0.02);
-  }
-  return true;
-}
+using test::pump;
 
 // Sends `probe` every 2 s until `answered` or the deadline (a loaded machine
 // may take long to start a process and subscribe, or to process an image).

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "servo_world.hpp"
+#include "support/lcm_pump.hpp"
 #include "support/test_support.hpp"
 #include "vsgrasp/camera_info_t.hpp"
 #include "vsgrasp/common/clock.hpp"
@@ -33,12 +34,7 @@ constexpr int64_t kSecond = 1000000;
 
 template <class Pred>
 bool pump(LcmNode& node, Pred done, double timeout_s = 10.0) {
-  const int64_t end = wall_utime() + static_cast<int64_t>(timeout_s * 1e6);
-  while (!done()) {
-    if (wall_utime() > end) return false;
-    node.handle(0.02);
-  }
-  return true;
+  return test::pump(node, done, timeout_s);
 }
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "lcmtypes_fill.hpp"
+#include "support/lcm_pump.hpp"
 #include "support/test_support.hpp"
 #include "vsgrasp/common/clock.hpp"
 #include "vsgrasp/common/lcm_node.hpp"
@@ -12,15 +13,9 @@
 using namespace vsgrasp;
 
 namespace {
-// Dispatches until `done` or the time-out.
 template <class Pred>
 bool pump(LcmNode& node, Pred done, double timeout_s = 3.0) {
-  const int64_t end = wall_utime() + static_cast<int64_t>(timeout_s * 1e6);
-  while (!done()) {
-    if (wall_utime() > end) return false;
-    node.handle(0.05);
-  }
-  return true;
+  return test::pump(node, done, timeout_s);
 }
 
 template <class T>

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "servo_world.hpp"
+#include "support/lcm_pump.hpp"
 #include "support/test_support.hpp"
 #include "vsgrasp/common/clock.hpp"
 #include "vsgrasp/common/lcm_node.hpp"
@@ -20,12 +21,7 @@ using namespace std::chrono_literals;
 namespace {
 template <class Pred>
 bool pump(LcmNode& node, Pred done, double timeout_s = 5.0) {
-  const int64_t end = wall_utime() + static_cast<int64_t>(timeout_s * 1e6);
-  while (!done()) {
-    if (wall_utime() > end) return false;
-    node.handle(0.02);
-  }
-  return true;
+  return test::pump(node, done, timeout_s);
 }
 }  // namespace
 

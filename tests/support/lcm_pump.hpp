@@ -1,0 +1,21 @@
+#pragma once
+// Dispatching an LcmNode in a test until a condition holds or a deadline.
+#include <cstdint>
+
+#include "vsgrasp/common/clock.hpp"
+#include "vsgrasp/common/lcm_node.hpp"
+
+namespace vsgrasp::test {
+
+// Handles messages until done() or timeout_s of wall time; true if done().
+template <class Pred>
+bool pump(LcmNode& node, Pred done, double timeout_s) {
+  const int64_t end = wall_utime() + static_cast<int64_t>(timeout_s * 1e6);
+  while (!done()) {
+    if (wall_utime() > end) return false;
+    node.handle(0.02);
+  }
+  return true;
+}
+
+}  // namespace vsgrasp::test
