@@ -20,8 +20,8 @@
 #include "bot_procman/info2_t.hpp"
 #include "lcmtypes_fill.hpp"
 #include "servo_world.hpp"
-#include "support/lcm_pump.hpp"
 #include "support/test_support.hpp"
+#include "vsgrasp/common/handle_until.hpp"
 #include "vsgrasp/common/clock.hpp"
 #include "vsgrasp/common/lcm_node.hpp"
 #include "vsgrasp/hostile/battery.hpp"
@@ -35,7 +35,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-using test::pump;
 
 // Sends `probe` every 2 s until `answered` or the deadline (a loaded machine
 // may take long to start a process and subscribe, or to process an image).
@@ -44,7 +43,7 @@ bool probe_until_answered(LcmNode& node, const std::function<void()>& probe, con
   const int64_t end = wall_utime() + static_cast<int64_t>(deadline_s * 1e6);
   while (wall_utime() < end) {
     probe();
-    if (pump(node, answered, 2.0)) return true;
+    if (handle_until(node, answered, 2.0)) return true;
   }
   return false;
 }
@@ -186,7 +185,7 @@ TEST(HostileMessages, SimulatorSurvivesAndAnswers) {
     node.publish("SIM_CONTROL", step);
   };
   auto advanced = [&] { return before > 0 && last_status_utime > before; };
-  ASSERT_TRUE(pump(node, [&] { return last_status_utime > 0; }, 60.0)) << p.output();
+  ASSERT_TRUE(handle_until(node, [&] { return last_status_utime > 0; }, 60.0)) << p.output();
   ASSERT_TRUE(probe_until_answered(node, probe, advanced)) << p.output();
   const std::vector<std::string> channels = {"ARM_COMMAND", "HEAD_COMMAND", "BASE_COMMAND", "HAND_COMMAND",
                                              "SIM_CONTROL"};
@@ -207,13 +206,13 @@ TEST(HostileMessages, ProcmanDeputySurvivesAndKeepsReporting) {
   });
   Subprocess p({binary_path("vsgrasp-procman"), "--deputy", "--name", "hostile-test", "--lcm-url", url});
   ASSERT_TRUE(p.wait_for_output("deputy hostile-test", 60s)) << p.output();
-  ASSERT_TRUE(pump(node, [&] { return infos > 0; }, 60.0)) << p.output();
+  ASSERT_TRUE(handle_until(node, [&] { return infos > 0; }, 60.0)) << p.output();
   const std::vector<std::string> channels = {"PMD_ORDERS2", "PMD_DISCOVER", "PMD_INFO2"};
   const auto sent = send_battery(node, channels);
   send_oversize(node, channels);
   // The deputy reports once a second: two more reports after the battery.
   const int after = infos;
-  ASSERT_TRUE(pump(node, [&] { return infos >= after + 2; }, 60.0)) << p.output();
+  ASSERT_TRUE(handle_until(node, [&] { return infos >= after + 2; }, 60.0)) << p.output();
   EXPECT_TRUE(p.running());
   expect_refusals_logged(p, sent);
 }

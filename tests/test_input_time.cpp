@@ -11,8 +11,8 @@
 #include <thread>
 
 #include "servo_world.hpp"
-#include "support/lcm_pump.hpp"
 #include "support/test_support.hpp"
+#include "vsgrasp/common/handle_until.hpp"
 #include "vsgrasp/camera_info_t.hpp"
 #include "vsgrasp/common/clock.hpp"
 #include "vsgrasp/common/lcm_node.hpp"
@@ -34,7 +34,7 @@ constexpr int64_t kSecond = 1000000;
 
 template <class Pred>
 bool pump(LcmNode& node, Pred done, double timeout_s = 10.0) {
-  return test::pump(node, done, timeout_s);
+  return handle_until(node, done, timeout_s);
 }
 }  // namespace
 

@@ -5,8 +5,8 @@
 #include <chrono>
 
 #include "lcmtypes_fill.hpp"
-#include "support/lcm_pump.hpp"
 #include "support/test_support.hpp"
+#include "vsgrasp/common/handle_until.hpp"
 #include "vsgrasp/common/clock.hpp"
 #include "vsgrasp/common/lcm_node.hpp"
 
@@ -15,7 +15,7 @@ using namespace vsgrasp;
 namespace {
 template <class Pred>
 bool pump(LcmNode& node, Pred done, double timeout_s = 3.0) {
-  return test::pump(node, done, timeout_s);
+  return handle_until(node, done, timeout_s);
 }
 
 template <class T>

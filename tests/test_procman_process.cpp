@@ -239,26 +239,39 @@ bool recorded(const ManagedCommand& c, pid_t pid) {
     if (d.pid == pid) return true;
   return false;
 }
-}  // namespace
-
-TEST(ProcmanProcess, StopKillsAnEscapedGrandchildButNotAPidThatNowNamesAnotherProcess) {
-  ProcessTable t;
-  const std::string pid_file = tmp_path("gc"), go = tmp_path("go");
-  std::remove(go.c_str());
-  auto& c = t.add(spec(escaping_grandchild_command(pid_file, go)));
+// Starts escaping_grandchild_command in `t` (files named after `tag`) and
+// waits until its grandchild has escaped into its own session and the table
+// recorded it.
+void start_escaped_grandchild(ProcessTable& t, const std::string& tag, ManagedCommand** cmd, pid_t* grandchild,
+                              std::string* pid_file_out, std::string* go) {
+  const std::string pid_file = *pid_file_out = tmp_path("gc" + tag);
+  *go = tmp_path("go" + tag);
+  std::remove(go->c_str());
+  auto& c = t.add(spec(escaping_grandchild_command(pid_file, *go)));
   c.stop_signal = SIGTERM;
   c.stop_time_allowed = 1.0;
+  *cmd = &c;
   ASSERT_TRUE(t.start(c, 1));
-  pid_t grandchild = 0;
+  *grandchild = 0;
   ASSERT_TRUE(poll_until(t, 10, [&] {
     std::ifstream in(pid_file);
-    return (in >> grandchild) && grandchild > 0;
+    return (in >> *grandchild) && *grandchild > 0;
   }));
   // seen while its parent lives: recorded with its start time
   ASSERT_TRUE(poll_until(t, 10, [&] {
     t.update_usage();  // (once it has run setsid: the same process after its exec)
-    return getsid(grandchild) == grandchild && recorded(c, grandchild);
+    return getsid(*grandchild) == *grandchild && recorded(c, *grandchild);
   }));
+}
+}  // namespace
+
+TEST(ProcmanProcess, StopKillsAnEscapedGrandchildButNotAPidThatNowNamesAnotherProcess) {
+  ProcessTable t;
+  ManagedCommand* cmd = nullptr;
+  pid_t grandchild = 0;
+  std::string pid_file, go;
+  ASSERT_NO_FATAL_FAILURE(start_escaped_grandchild(t, "", &cmd, &grandchild, &pid_file, &go));
+  ManagedCommand& c = *cmd;
   const ProcessIdentity escaped = identify(grandchild);
   ASSERT_NE(escaped.pid, 0);
   EXPECT_NE(getsid(grandchild), c.pid) << "in a session of its own";
@@ -298,21 +311,11 @@ TEST(ProcmanProcess, StopDoesNotSignalAProcessThatReusedARecordedPid) {
     ~Restore() { prctl(PR_SET_CHILD_SUBREAPER, 0); }
   } restore;
   ProcessTable t;
-  const std::string pid_file = tmp_path("gc2"), go = tmp_path("go2");
-  std::remove(go.c_str());
-  auto& c = t.add(spec(escaping_grandchild_command(pid_file, go)));
-  c.stop_signal = SIGTERM;
-  c.stop_time_allowed = 1.0;
-  ASSERT_TRUE(t.start(c, 1));
+  ManagedCommand* cmd = nullptr;
   pid_t grandchild = 0;
-  ASSERT_TRUE(poll_until(t, 10, [&] {
-    std::ifstream in(pid_file);
-    return (in >> grandchild) && grandchild > 0;
-  }));
-  ASSERT_TRUE(poll_until(t, 10, [&] {
-    t.update_usage();  // (once it has run setsid: the same process after its exec)
-    return getsid(grandchild) == grandchild && recorded(c, grandchild);
-  }));
+  std::string pid_file, go;
+  ASSERT_NO_FATAL_FAILURE(start_escaped_grandchild(t, "2", &cmd, &grandchild, &pid_file, &go));
+  ManagedCommand& c = *cmd;
   { std::ofstream(go) << "go"; }
   ASSERT_TRUE(poll_until(t, 10, [&] {
     const auto s = read_proc_stats(grandchild);

@@ -7,8 +7,8 @@
 #include <thread>
 
 #include "servo_world.hpp"
-#include "support/lcm_pump.hpp"
 #include "support/test_support.hpp"
+#include "vsgrasp/common/handle_until.hpp"
 #include "vsgrasp/common/clock.hpp"
 #include "vsgrasp/common/lcm_node.hpp"
 #include "vsgrasp/joint_command_t.hpp"
@@ -21,7 +21,7 @@ using namespace std::chrono_literals;
 namespace {
 template <class Pred>
 bool pump(LcmNode& node, Pred done, double timeout_s = 5.0) {
-  return test::pump(node, done, timeout_s);
+  return handle_until(node, done, timeout_s);
 }
 }  // namespace
 

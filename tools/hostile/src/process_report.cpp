@@ -17,6 +17,7 @@
 #include "vsgrasp/hostile/battery.hpp"
 #include "vsgrasp/image_t.hpp"
 #include "vsgrasp/servo_control_t.hpp"
+#include "vsgrasp/common/handle_until.hpp"
 #include "vsgrasp/servo_status_t.hpp"
 #include "vsgrasp/sim_control_t.hpp"
 #include "vsgrasp/sim_status_t.hpp"
@@ -25,15 +26,6 @@
 namespace vsgrasp::hostile {
 namespace {
 
-template <class Pred>
-bool pump(LcmNode& node, Pred done, double timeout_s) {
-  const int64_t end = wall_utime() + static_cast<int64_t>(timeout_s * 1e6);
-  while (!done()) {
-    if (wall_utime() > end) return false;
-    node.handle(0.02);
-  }
-  return true;
-}
 
 std::string read_file(const std::string& path) {
   std::ifstream f(path);
@@ -100,7 +92,7 @@ std::function<bool(LcmNode&, double)> tracker_probe(const std::string& out_chann
       info.utime = img.utime = *u;
       node.publish("CAMERA_BOTTOM_INFO", info);
       node.publish("CAMERA_BOTTOM", img);
-      if (pump(node, [&] { return *last >= since; }, 2.0)) return true;
+      if (handle_until(node, [&] { return *last >= since; }, 2.0)) return true;
     }
     return false;
   };
@@ -140,7 +132,7 @@ std::vector<ProcessSpec> system_processes(const std::string& models_dir) {
                      auto done = [&] {
                        return start ? *status > servo_status_t::STATE_IDLE : *status == servo_status_t::STATE_IDLE;
                      };
-                     if (pump(node, done, 1.0)) return true;
+                     if (handle_until(node, done, 1.0)) return true;
                    }
                    return false;
                  }});
@@ -159,7 +151,7 @@ std::vector<ProcessSpec> system_processes(const std::string& models_dir) {
                                                   [last](const sim_status_t& m, const MessageInfo&) { *last = m.utime; });
                      *subscribed = true;
                    }
-                   if (!pump(node, [&] { return *last > 0; }, timeout_s)) return false;
+                   if (!handle_until(node, [&] { return *last > 0; }, timeout_s)) return false;
                    const int64_t end = wall_utime() + static_cast<int64_t>(timeout_s * 1e6);
                    while (wall_utime() < end) {
                      const int64_t before = *last;
@@ -167,7 +159,7 @@ std::vector<ProcessSpec> system_processes(const std::string& models_dir) {
                      step.command = sim_control_t::COMMAND_STEP;
                      step.nsteps = 1;
                      node.publish("SIM_CONTROL", step);
-                     if (pump(node, [&] { return *last > before; }, 1.5)) return true;
+                     if (handle_until(node, [&] { return *last > before; }, 1.5)) return true;
                    }
                    return false;
                  }});
@@ -188,7 +180,7 @@ std::vector<ProcessSpec> system_processes(const std::string& models_dir) {
                      *subscribed = true;
                    }
                    const int before = *infos;
-                   return pump(node, [&] { return *infos >= before + 2; }, timeout_s);
+                   return handle_until(node, [&] { return *infos >= before + 2; }, timeout_s);
                  }});
   }
   return v;

@@ -1,15 +1,15 @@
 #pragma once
-// Dispatching an LcmNode in a test until a condition holds or a deadline.
+// Dispatching an LcmNode until a condition holds or a deadline (tools and tests).
 #include <cstdint>
 
 #include "vsgrasp/common/clock.hpp"
 #include "vsgrasp/common/lcm_node.hpp"
 
-namespace vsgrasp::test {
+namespace vsgrasp {
 
 // Handles messages until done() or timeout_s of wall time; true if done().
 template <class Pred>
-bool pump(LcmNode& node, Pred done, double timeout_s) {
+bool handle_until(LcmNode& node, Pred done, double timeout_s) {
   const int64_t end = wall_utime() + static_cast<int64_t>(timeout_s * 1e6);
   while (!done()) {
     if (wall_utime() > end) return false;
@@ -18,4 +18,4 @@ bool pump(LcmNode& node, Pred done, double timeout_s) {
   return true;
 }
 
-}  // namespace vsgrasp::test
+}  // namespace vsgrasp
