@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "input_checks.hpp"
+#include "vsgrasp/fuzz_checks/input_checks.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const vsgrasp::fuzz::InputSurface* surface = [] {

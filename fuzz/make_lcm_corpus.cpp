@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "lcm_types.hpp"
+#include "vsgrasp/fuzz_checks/lcm_types.hpp"
 #include "lcmtypes_fill.hpp"
 
 namespace {

@@ -122,7 +122,7 @@ cmdline="$(printf '%s' "$cmdline" | sed -e 's/--build [^ ]* *//' -e 's/ *$//')"
   printf 'libFuzzer (clang 14) with AddressSanitizer and UndefinedBehaviorSanitizer, %d s per target, one job, ' "$SECONDS_EACH"
   printf 'seeded from `fuzz/corpus/<target>/`; `-rss_limit_mb=%d -malloc_limit_mb=%d -timeout=%d`. ' "$RSS_MB" "$RSS_MB" "$UNIT_TIMEOUT"
   printf 'A crash is any input that breaks the loader'"'"'s contract (a value or its documented error; '
-  printf 'see `fuzz/checks/input_checks.hpp`), or makes ASan/UBSan report, leak, exceed the memory limit or time out.\n\n'
+  printf 'see `fuzz/checks/include/vsgrasp/fuzz_checks/input_checks.hpp`), or makes ASan/UBSan report, leak, exceed the memory limit or time out.\n\n'
   printf '| target | runs | exec/s | inputs (seeds + new) | coverage (edges, seeds -> after) | crashes |\n'
   printf '|---|---|---|---|---|---|\n'
   printf '%s\n' "${md_rows[@]}"

@@ -1,6 +1,6 @@
 %YAML:1.0
 ---
-# Pepper's bottom (mouth) camera at 640x480: a real calibration (DESIGN.md),
+# Pepper's bottom (mouth) camera at 640x480: a real calibration (docs/architecture.md, "Pepper facts"),
 # in the format OpenCV's calibration tool writes. The simulator renders with
 # these intrinsics and this plumb-bob distortion.
 camera_name: CameraBottom

@@ -1,5 +1,7 @@
 # Tests: GoogleTest binaries registered with ctest, plus helper processes.
 include(GoogleTest)
+# nlohmann-json: the tests parse the JSON the tools write (test_trials).
+find_package(nlohmann_json 3 REQUIRED)
 
 add_library(vsgrasp_test_support STATIC support/test_support.cpp)
 target_include_directories(vsgrasp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -12,7 +14,8 @@ function(vsgrasp_add_test name)
   # on loopback drops datagrams when other tests flood it, whatever the buffers.
   cmake_parse_arguments(T "SERIAL" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE vsgrasp_test_support vsgrasp_common GTest::gtest_main ${T_LIBS})
+  # Every test may talk LCM (vsgrasp_lcm: no ViSP, OpenCV or Bullet); the rest comes from LIBS.
+  target_link_libraries(${name} PRIVATE vsgrasp_test_support vsgrasp_lcm vsgrasp_lcmtypes GTest::gtest_main ${T_LIBS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
@@ -28,17 +31,18 @@ endfunction()
 
 vsgrasp_add_test(test_lcmtypes SOURCES test_lcmtypes.cpp)
 vsgrasp_add_test(test_lcm_node SOURCES test_lcm_node.cpp)
+vsgrasp_add_test(test_private_lcm_url SOURCES test_private_lcm_url.cpp)
 vsgrasp_add_test(test_checked_decode SOURCES test_checked_decode.cpp LIBS bot_procman_lcmtypes)
 vsgrasp_add_test(test_hostile_messages SERIAL SOURCES test_hostile_messages.cpp
-  LIBS vsgrasp_hostile vsgrasp_servo vsgrasp_sim_physics TIMEOUT 300)
+  LIBS vsgrasp_hostile vsgrasp_servo vsgrasp_sim_scenario TIMEOUT 300)
 add_dependencies(test_hostile_messages vsgrasp-hand-tracker vsgrasp-object-tracker vsgrasp-servo vsgrasp-sim
   vsgrasp-procman)
-vsgrasp_add_test(test_image_convert SOURCES test_image_convert.cpp)
-vsgrasp_add_test(test_pose_camera SOURCES test_pose_camera.cpp)
-vsgrasp_add_test(test_config SOURCES test_config.cpp)
+vsgrasp_add_test(test_image_convert SOURCES test_image_convert.cpp LIBS vsgrasp_vision)
+vsgrasp_add_test(test_pose_camera SOURCES test_pose_camera.cpp LIBS vsgrasp_vision)
+vsgrasp_add_test(test_config SOURCES test_config.cpp LIBS vsgrasp_files)
 
 add_executable(vsgrasp-test-lcm-peer helpers/lcm_peer.cpp)
-target_link_libraries(vsgrasp-test-lcm-peer PRIVATE vsgrasp_common)
+target_link_libraries(vsgrasp-test-lcm-peer PRIVATE vsgrasp_lcm vsgrasp_lcmtypes)
 vsgrasp_add_test(test_two_process SERIAL SOURCES test_two_process.cpp)
 add_dependencies(test_two_process vsgrasp-test-lcm-peer)
 
@@ -64,34 +68,43 @@ vsgrasp_add_test(test_sim_render SOURCES test_sim_render.cpp LIBS vsgrasp_sim_ap
 vsgrasp_add_test(test_simulator SOURCES test_simulator.cpp LIBS vsgrasp_sim_app TIMEOUT 300)
 vsgrasp_add_test(test_sim_process SOURCES test_sim_process.cpp TIMEOUT 300)
 add_dependencies(test_sim_process vsgrasp-sim)
-vsgrasp_add_test(test_camera_process SOURCES test_camera_process.cpp LIBS vsgrasp_camera)
+vsgrasp_add_test(test_camera_process SOURCES test_camera_process.cpp LIBS vsgrasp_camera vsgrasp_vision)
 add_dependencies(test_camera_process vsgrasp-camera)
-vsgrasp_add_test(test_hand_tracker SOURCES test_hand_tracker.cpp LIBS vsgrasp_hand_tracker vsgrasp_sim_render)
-vsgrasp_add_test(test_plate_ambiguity SOURCES test_plate_ambiguity.cpp LIBS vsgrasp_hand_tracker vsgrasp_plate_renderer TIMEOUT 300)
-vsgrasp_add_test(test_hand_tracker_process SOURCES test_hand_tracker_process.cpp LIBS vsgrasp_sim_physics TIMEOUT 300)
+vsgrasp_add_test(test_hand_tracker SOURCES test_hand_tracker.cpp LIBS vsgrasp_hand_tracker vsgrasp_sim_render vsgrasp_robot_model
+  vsgrasp_vision)
+vsgrasp_add_test(test_plate_ambiguity SOURCES test_plate_ambiguity.cpp LIBS vsgrasp_hand_tracker vsgrasp_plate_renderer vsgrasp_vision
+  TIMEOUT 300)
+vsgrasp_add_test(test_hand_tracker_process SOURCES test_hand_tracker_process.cpp LIBS vsgrasp_sim_scenario vsgrasp_robot_model vsgrasp_vision
+  TIMEOUT 300)
 add_dependencies(test_hand_tracker_process vsgrasp-sim vsgrasp-hand-tracker)
 vsgrasp_add_test(test_object_tracker SOURCES test_object_tracker.cpp LIBS vsgrasp_object_tracker TIMEOUT 300)
 add_dependencies(test_object_tracker vsgrasp-object-tracker)
-vsgrasp_add_test(test_object_autoinit SOURCES test_object_autoinit.cpp LIBS vsgrasp_object_tracker vsgrasp_sim_app TIMEOUT 300)
-vsgrasp_add_test(test_viewer SOURCES test_viewer.cpp LIBS vsgrasp_viewer vsgrasp_sim_physics TIMEOUT 180)
+vsgrasp_add_test(test_object_autoinit SOURCES test_object_autoinit.cpp LIBS vsgrasp_object_tracker vsgrasp_sim_app vsgrasp_vision
+  TIMEOUT 300)
+add_dependencies(test_object_autoinit vsgrasp_box_keypoints)
+vsgrasp_add_test(test_viewer SOURCES test_viewer.cpp LIBS vsgrasp_viewer vsgrasp_grasp_offset vsgrasp_sim_scenario
+  vsgrasp_robot_model vsgrasp_vision TIMEOUT 180)
 add_dependencies(test_viewer vsgrasp-viewer vsgrasp-sim vsgrasp-hand-tracker vsgrasp-object-tracker)
 vsgrasp_add_test(test_procman_config SOURCES test_procman_config.cpp LIBS vsgrasp_procman)
 vsgrasp_add_test(test_procman_process SOURCES test_procman_process.cpp LIBS vsgrasp_procman)
 vsgrasp_add_test(test_procman_script SOURCES test_procman_script.cpp LIBS vsgrasp_procman)
 vsgrasp_add_test(test_procman_protocol SOURCES test_procman_protocol.cpp LIBS vsgrasp_procman)
 add_dependencies(test_procman_protocol vsgrasp-procman)
-vsgrasp_add_test(test_servo_control SOURCES test_servo_control.cpp LIBS vsgrasp_servo vsgrasp_sim_physics)
-vsgrasp_add_test(test_servo_state_machine SOURCES test_servo_state_machine.cpp LIBS vsgrasp_servo vsgrasp_sim_physics)
-vsgrasp_add_test(test_trials SOURCES test_trials.cpp LIBS vsgrasp_trials TIMEOUT 180)
-add_dependencies(test_trials vsgrasp-trials)
+vsgrasp_add_test(test_servo_control SOURCES test_servo_control.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
+vsgrasp_add_test(test_servo_state_machine SOURCES test_servo_state_machine.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
+vsgrasp_add_test(test_servo_needs SOURCES test_servo_needs.cpp LIBS vsgrasp_servo)
+vsgrasp_add_test(test_servo_pairing SOURCES test_servo_pairing.cpp LIBS vsgrasp_servo)
+vsgrasp_add_test(test_servo_visp SOURCES test_servo_visp.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
+vsgrasp_add_test(test_trials SOURCES test_trials.cpp LIBS vsgrasp_trials nlohmann_json::nlohmann_json TIMEOUT 180)
+add_dependencies(test_trials vsgrasp-trials vsgrasp-sim vsgrasp-hand-tracker vsgrasp-object-tracker vsgrasp-servo)
 vsgrasp_add_test(test_lcm_relay SOURCES test_lcm_relay.cpp LIBS vsgrasp_lcm_relay TIMEOUT 120)
 add_dependencies(test_lcm_relay vsgrasp-lcm-relay)
 vsgrasp_add_test(test_fault_measures SOURCES test_fault_measures.cpp LIBS vsgrasp_trials vsgrasp_sim_app TIMEOUT 240)
 add_dependencies(test_fault_measures vsgrasp-trials vsgrasp-network-faults vsgrasp-lcm-relay vsgrasp-sim vsgrasp-servo vsgrasp-hand-tracker
                  vsgrasp-object-tracker)
-vsgrasp_add_test(test_replay SOURCES test_replay.cpp LIBS vsgrasp_sim_physics TIMEOUT 240)
+vsgrasp_add_test(test_replay SOURCES test_replay.cpp LIBS vsgrasp_sim_scenario vsgrasp_robot_model vsgrasp_vision TIMEOUT 240)
 add_dependencies(test_replay vsgrasp-sim vsgrasp-hand-tracker vsgrasp-object-tracker)
-vsgrasp_add_test(test_servo_process SOURCES test_servo_process.cpp LIBS vsgrasp_servo vsgrasp_sim_physics)
+vsgrasp_add_test(test_servo_process SOURCES test_servo_process.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
 add_dependencies(test_servo_process vsgrasp-servo)
 
 # The fuzz targets' input contracts (fuzz/checks), replayed on the seed corpus
@@ -101,7 +114,7 @@ vsgrasp_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS vs
 target_compile_definitions(test_fuzz_regressions PRIVATE
   VSGRASP_FUZZ_CORPUS_DIR="${CMAKE_SOURCE_DIR}/fuzz/corpus"
   VSGRASP_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/fuzz_regressions")
-vsgrasp_add_test(test_input_time SOURCES test_input_time.cpp LIBS vsgrasp_servo vsgrasp_sim_physics)
+vsgrasp_add_test(test_input_time SOURCES test_input_time.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
 add_dependencies(test_input_time vsgrasp-servo vsgrasp-hand-tracker)
 # Two hosts: two network namespaces joined by a veth (skips where they cannot be made).
 vsgrasp_add_test(test_two_hosts SOURCES test_two_hosts.cpp LIBS vsgrasp_netns_pair TIMEOUT 600)

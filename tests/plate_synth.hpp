@@ -5,8 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <visp3/core/vpHomogeneousMatrix.h>
 
-#include "vsgrasp/common/hand_plate_layout.hpp"
-#include "vsgrasp/sim/textures.hpp"
+#include "vsgrasp/files/hand_plate_layout.hpp"
+#include "vsgrasp/sim_render/textures.hpp"
 
 namespace vsgrasp::test {
 

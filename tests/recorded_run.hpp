@@ -5,13 +5,17 @@
 // in view (seed 5). Uses gtest assertions: call it inside ASSERT_NO_FATAL_FAILURE.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
+#include <filesystem>
 #include <string>
-#include <thread>
 
 #include "sim_fixtures.hpp"
 #include "support/test_support.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/lcm/handle_until.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/sim_truth_t.hpp"
+#include "vsgrasp/tracked_pose_t.hpp"
 
 namespace vsgrasp::test {
 
@@ -20,7 +24,18 @@ namespace vsgrasp::test {
 inline void record_hand_over_box_run(const std::string& log, double duration_s, std::string* object_output = nullptr) {
   using namespace std::chrono_literals;
   const std::string url = private_lcm_url();
-  LcmNode node(url);
+  // Every datagram of the URL reaches this node's socket, the images too.
+  LcmNode node(with_receive_buffer(url, kReceiveBufferBytes));
+  int64_t last_frame = 0, last_hand = 0, last_object = 0;  // utimes of the newest image and of its answers
+  node.subscribe<sim_truth_t>("SIM_TRUTH", [&](const sim_truth_t& t, const MessageInfo&) {
+    last_frame = std::max(last_frame, t.frame_utime);
+  });
+  node.subscribe<tracked_pose_t>("HAND_POSE", [&](const tracked_pose_t& p, const MessageInfo&) {
+    last_hand = std::max(last_hand, p.source_utime);
+  });
+  node.subscribe<tracked_pose_t>("OBJECT_POSE", [&](const tracked_pose_t& p, const MessageInfo&) {
+    last_object = std::max(last_object, p.source_utime);
+  });
   Subprocess logger({"/usr/bin/lcm-logger", "--lcm-url=" + with_receive_buffer(url, kReceiveBufferBytes), log});
   Subprocess hand({binary_path("vsgrasp-hand-tracker"), "--lcm-url", url, "--sim-time"});
   Subprocess object({binary_path("vsgrasp-object-tracker"), "--lcm-url", url, "--sim-time"});
@@ -29,10 +44,24 @@ inline void record_hand_over_box_run(const std::string& log, double duration_s, 
   Subprocess sim({binary_path("vsgrasp-sim"), "--lcm-url", url, "--models", source_path("models"), "--realtime", "--paused",
                   "--duration", std::to_string(duration_s)});
   ASSERT_TRUE(sim.wait_for_output("realtime", 20s)) << sim.output();
-  std::this_thread::sleep_for(300ms);
+  // lcm-logger is listening once it has written something: the paused
+  // simulator's SIM_STATUS (every 0.5 s; the logger flushes every 0.1 s).
+  auto logged = [&] {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(log, ec);
+    return !ec && size > 0;
+  };
+  ASSERT_TRUE(handle_until(node, logged, 20)) << "lcm-logger wrote nothing in 20 s\n" << logger.output();
   node.publish("SIM_CONTROL", reset_message(hand_over_box_in_view(), 5));
-  ASSERT_EQ(sim.wait(30s), 0) << sim.output();
-  std::this_thread::sleep_for(800ms);  // the trackers' last poses
+  const int64_t end = wall_utime() + 30000000;
+  while (sim.running() && wall_utime() < end) node.handle(0.02);
+  ASSERT_EQ(sim.wait(10s), 0) << sim.output();
+  // Both trackers answer the last image (each processes the newest one).
+  EXPECT_TRUE(handle_until(
+      node, [&] { return last_frame > 0 && last_hand >= last_frame && last_object >= last_frame; }, 15))
+      << "the trackers' answers to the last frame (utime " << last_frame << ") did not come in 15 s: hand "
+      << last_hand << ", object " << last_object << "\n"
+      << hand.output() << object.output();
   hand.terminate();
   object.terminate();
   logger.signal(SIGINT);

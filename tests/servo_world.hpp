@@ -12,13 +12,13 @@
 #include <string>
 
 #include "sim_fixtures.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/grasp_offset/grasp_offset.hpp"
 #include "vsgrasp/hand_command_t.hpp"
 #include "vsgrasp/joint_state_t.hpp"
-#include "vsgrasp/servo/grasp_offset.hpp"
 #include "vsgrasp/servo/nominal_kinematics.hpp"
 #include "vsgrasp/servo/servo_state_machine.hpp"
 #include "vsgrasp/tracked_pose_t.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 namespace vsgrasp::test {
 

@@ -3,10 +3,10 @@
 #include <cmath>
 
 #include "support/test_support.hpp"
+#include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/robot_model/inverse_kinematics.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/sim/scenario.hpp"
 #include "vsgrasp/sim_control_t.hpp"
+#include "vsgrasp/sim_scenario/scenario.hpp"
 
 namespace vsgrasp::test {
 

@@ -9,13 +9,13 @@
 #include <opencv2/videoio.hpp>
 
 #include "support/test_support.hpp"
+#include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/camera/frame_source.hpp"
 #include "vsgrasp/camera_status_t.hpp"
-#include "vsgrasp/common/calibration_file.hpp"
-#include "vsgrasp/common/camera_model.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/image_convert.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/vision/calibration_file.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/image_convert.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::test;
@@ -92,15 +92,18 @@ TEST(CameraProcess, ImageFolderInNameOrder) {
 }
 
 TEST(CameraProcess, BadSourcesAndCalibrationsExitWithCode2) {
-  for (const auto& args : std::vector<std::vector<std::string>>{
-           {"--video", "/nonexistent/v.avi"},
-           {"--images", "/nonexistent/dir"},
-           {"--video", "x.avi", "--camera", "/nonexistent/calib.yaml"},
-           {"--video", "x.avi", "--format", "yuv"}}) {
+  // Each with the message that names what is wrong.
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--video", "/nonexistent/v.avi"}, "cannot open video file '/nonexistent/v.avi'"},
+      {{"--images", "/nonexistent/dir"}, "no such folder: /nonexistent"},
+      {{"--video", "x.avi", "--camera", "/nonexistent/calib.yaml"}, "/nonexistent/calib.yaml: cannot open calibration file"},
+      {{"--video", "x.avi", "--format", "yuv"}, "unknown pixel format 'yuv'"}};
+  for (const auto& [args, message] : cases) {
     std::vector<std::string> a = {binary_path("vsgrasp-camera"), "--lcm-url", private_lcm_url()};
     a.insert(a.end(), args.begin(), args.end());
     Subprocess cam(a);
     EXPECT_EQ(cam.wait(10s), 2) << args[1] << ": " << cam.output();
+    EXPECT_NE(cam.output().find(message), std::string::npos) << args[1] << ": " << cam.output();
   }
 }
 

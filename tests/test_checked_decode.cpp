@@ -25,7 +25,7 @@
 #include "bot_procman/printf_t.hpp"
 #include "bot_procman/sheriff_cmd2_t.hpp"
 #include "lcmtypes_fill.hpp"
-#include "vsgrasp/common/checked_decode.hpp"
+#include "vsgrasp/checked_decode/checked_decode.hpp"
 
 // ---- Counting allocator: bytes and largest block allocated while armed ----
 namespace {

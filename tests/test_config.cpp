@@ -3,7 +3,7 @@
 
 #include <fstream>
 
-#include "vsgrasp/common/config.hpp"
+#include "vsgrasp/files/config.hpp"
 
 using namespace vsgrasp;
 

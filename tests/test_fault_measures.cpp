@@ -12,12 +12,12 @@
 #include <sstream>
 
 #include "support/test_support.hpp"
-#include "vsgrasp/sim/command_gate.hpp"
-#include "vsgrasp/sim/simulator.hpp"
+#include "vsgrasp/sim_app/command_gate.hpp"
+#include "vsgrasp/sim_app/simulator.hpp"
 #include "vsgrasp/trials/csv_reader.hpp"
 #include "vsgrasp/trials/csv_writer.hpp"
-#include "vsgrasp/trials/network_fault_campaign.hpp"
 #include "vsgrasp/trials/job.hpp"
+#include "vsgrasp/trials/network_fault_campaign.hpp"
 #include "vsgrasp/trials/options.hpp"
 #include "vsgrasp/trials/trial_recorder.hpp"
 
@@ -262,7 +262,7 @@ TEST(FaultOptions, FaultImpliesRelayAndRealtime) {
 TEST(FaultedTrialProcess, FivePercentLossEndToEnd) {
   for (const char* b : {"vsgrasp-trials", "vsgrasp-sim", "vsgrasp-hand-tracker", "vsgrasp-object-tracker",
                         "vsgrasp-servo", "vsgrasp-lcm-relay"})
-    if (access(test::binary_path(b).c_str(), X_OK) != 0) GTEST_SKIP() << b << " not built";
+    ASSERT_EQ(access(test::binary_path(b).c_str(), X_OK), 0) << b << " not built (a dependency of test_fault_measures)";
   const fs::path out = fs::temp_directory_path() / ("vsgrasp_faulted_e2e_" + std::to_string(getpid()));
   fs::remove_all(out);
   test::Subprocess p({test::binary_path("vsgrasp-trials"), "--trials", "1", "--jobs", "1", "--seed", "3", "--mode",

@@ -12,15 +12,15 @@
 #include <string>
 #include <vector>
 
-#include "input_checks.hpp"
-#include "vsgrasp/common/calibration_file.hpp"
-#include "vsgrasp/common/cao_file.hpp"
-#include "vsgrasp/common/hand_plate_layout.hpp"
+#include "vsgrasp/files/cao_file.hpp"
+#include "vsgrasp/files/hand_plate_layout.hpp"
+#include "vsgrasp/fuzz_checks/input_checks.hpp"
+#include "vsgrasp/grasp_offset/grasp_offset.hpp"
 #include "vsgrasp/object_tracker/model_files.hpp"
 #include "vsgrasp/procman/config.hpp"
 #include "vsgrasp/robot_model/robot_model.hpp"
-#include "vsgrasp/servo/grasp_offset.hpp"
 #include "vsgrasp/servo/servo_config.hpp"
+#include "vsgrasp/vision/calibration_file.hpp"
 
 namespace fs = std::filesystem;
 using vsgrasp::fuzz::ContractViolation;
@@ -87,15 +87,42 @@ TEST(FuzzRegressions, EverySeedOfEveryTargetKeepsItsLoadersContract) {
 TEST(FuzzRegressions, ShippedFilesLoad) {
   const fs::path src = fs::path(VSGRASP_FUZZ_CORPUS_DIR).parent_path().parent_path();
   const std::string models = (src / "models").string();
-  EXPECT_NO_THROW(vsgrasp::RobotModel::load(models + "/pepper.urdf"));
-  EXPECT_NO_THROW(vsgrasp::read_cao_file(models + "/box.cao", false));
+  // Loaded, and with the values the files hold (docs/architecture.md, "Pepper facts").
+  std::shared_ptr<const vsgrasp::RobotModel> robot;
+  ASSERT_NO_THROW(robot = vsgrasp::RobotModel::load(models + "/pepper.urdf"));
+  for (const char* j : {"RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw", "HeadYaw", "HeadPitch"})
+    EXPECT_TRUE(robot->has_joint(j)) << j;
+  vsgrasp::CaoFile box;
+  ASSERT_NO_THROW(box = vsgrasp::read_cao_file(models + "/box.cao", false));
+  EXPECT_EQ(box.points.size(), 8u);  // 0.043 x 0.043 x 0.141 m, frame at the centre
+  EXPECT_EQ(box.faces_from_points.size(), 6u);
+  EXPECT_NEAR(box.points[6][2] - box.points[0][2], 0.141, 1e-12);
   EXPECT_EQ(vsgrasp::object::check_init_file(models + "/box.init"), 4);
-  EXPECT_NO_THROW(vsgrasp::load_hand_plate_layout(models + "/hand_plate.yaml"));
+  vsgrasp::HandPlateLayout plate;
+  ASSERT_NO_THROW(plate = vsgrasp::load_hand_plate_layout(models + "/hand_plate.yaml"));
+  EXPECT_EQ(plate.centres.size(), 4u);
+  EXPECT_NEAR(plate.outer_diameter, 0.01273, 1e-9);
+  EXPECT_NEAR(plate.inner_diameter, 0.00522, 1e-9);
   EXPECT_NO_THROW(vsgrasp::servo::load_grasp_offset(models + "/grasp_offset.yaml"));
   EXPECT_NO_THROW(vsgrasp::servo::load_servo_config((src / "processes/servo/servo.yaml").string()));
-  EXPECT_NO_THROW(vsgrasp::load_calibration(models + "/camera_bottom.yaml"));
+  vsgrasp::camera_info_t cam{};
+  ASSERT_NO_THROW(cam = vsgrasp::load_calibration(models + "/camera_bottom.yaml"));
+  EXPECT_EQ(cam.width, 640);
+  EXPECT_EQ(cam.height, 480);
+  EXPECT_DOUBLE_EQ(cam.K[0], 617.42);
+  EXPECT_DOUBLE_EQ(cam.K[2], 323.59);
+  EXPECT_DOUBLE_EQ(cam.K[4], 615.75);
+  EXPECT_DOUBLE_EQ(cam.K[5], 248.27);
+  EXPECT_EQ(cam.distortion_model, "plumb_bob");
+  ASSERT_EQ(cam.distortion.size(), 5u);
+  EXPECT_DOUBLE_EQ(cam.distortion[0], 0.102);
   const vsgrasp::procman::EnvLookup env = [](const std::string&) { return std::optional<std::string>("x"); };
-  EXPECT_NO_THROW(vsgrasp::procman::check_scripts(vsgrasp::procman::load_config((src / "procman.cfg").string(), env)));
+  vsgrasp::procman::Config cfg;
+  ASSERT_NO_THROW(cfg = vsgrasp::procman::load_config((src / "procman.cfg").string(), env));
+  EXPECT_NO_THROW(vsgrasp::procman::check_scripts(cfg));
+  for (const char* id : {"sim", "hand-tracker", "object-tracker", "servo"})
+    EXPECT_EQ(std::count_if(cfg.commands.begin(), cfg.commands.end(), [&](const auto& c) { return c.id == id; }), 1) << id;
+  EXPECT_TRUE(std::any_of(cfg.scripts.begin(), cfg.scripts.end(), [](const auto& sc) { return sc.name == "demo"; }));
 }
 
 // Inputs too large for the data folder, made here.

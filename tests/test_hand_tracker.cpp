@@ -3,14 +3,14 @@
 
 #include "plate_synth.hpp"
 #include "support/test_support.hpp"
-#include "vsgrasp/common/camera_model.hpp"
-#include "vsgrasp/common/image_convert.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
 #include "vsgrasp/hand_tracker/plate_pose.hpp"
 #include "vsgrasp/hand_tracker/roundel_detector.hpp"
 #include "vsgrasp/hand_tracker/roundel_plate_detector.hpp"
 #include "vsgrasp/robot_model/robot_model.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/image_convert.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::hand;

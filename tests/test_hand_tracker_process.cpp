@@ -4,15 +4,16 @@
 
 #include <filesystem>
 #include <fstream>
-#include <thread>
 
 #include "sim_fixtures.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/base/clock.hpp"
+#include "vsgrasp/lcm/handle_until.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/sim_control_t.hpp"
+#include "vsgrasp/sim_status_t.hpp"
 #include "vsgrasp/sim_truth_t.hpp"
 #include "vsgrasp/tracked_pose_t.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::test;
@@ -27,17 +28,40 @@ TEST(HandTrackerProcess, HandPoseFromSimulatedImagesMatchesTheTruth) {
     truth[t.frame_utime] = to_vp(t.wMc).inverse() * to_vp(t.wMh);
   });
   node.subscribe<tracked_pose_t>("HAND_POSE", [&](const tracked_pose_t& p, const MessageInfo&) { poses.push_back(p); });
+  int sim_statuses = 0;
+  node.subscribe<sim_status_t>("SIM_STATUS", [&](const sim_status_t&, const MessageInfo&) { ++sim_statuses; });
   Subprocess sim({binary_path("vsgrasp-sim"), "--lcm-url", url, "--models", source_path("models"), "--paused",
                   "--duration", "3"});
   Subprocess tracker({binary_path("vsgrasp-hand-tracker"), "--lcm-url", url, "--sim-time"});
-  std::this_thread::sleep_for(1500ms);
+  // Ready: the paused simulator publishes SIM_STATUS (it listens to SIM_CONTROL
+  // by then), and the tracker answers a stepped frame with a HAND_POSE.
+  ASSERT_TRUE(handle_until(node, [&] { return sim_statuses > 0; }, 30))
+      << "no SIM_STATUS from the paused simulator in 30 s\n" << sim.output();
+  ASSERT_TRUE(tracker.wait_for_output("LCM ", 30s)) << tracker.output();
+  sim_control_t step{};
+  step.command = sim_control_t::COMMAND_STEP;
+  step.nsteps = 1;
+  step.scenario.num_start_joints = 0;
+  bool answered = false;
+  for (int i = 0; i < 30 && !answered; ++i) {
+    step.utime = wall_utime();
+    node.publish("SIM_CONTROL", step);
+    answered = handle_until(node, [&] { return !poses.empty(); }, 1.0);
+  }
+  ASSERT_TRUE(answered) << "the hand tracker answered none of 30 stepped frames\n"
+                        << tracker.output() << "\n" << sim.output();
+  poses.clear();
+  truth.clear();
   // The hand held above the box, the head turned to it.
   node.publish("SIM_CONTROL", reset_message(hand_over_box_in_view(), 5));
   const int64_t end = wall_utime() + 30000000;
   while (sim.running() && wall_utime() < end) node.handle(0.02);
   ASSERT_EQ(sim.wait(10s), 0) << sim.output();
-  const int64_t drain = wall_utime() + 1000000;
-  while (wall_utime() < drain) node.handle(0.05);
+  // Until the tracker has answered the last frame (it always processes the newest).
+  ASSERT_FALSE(truth.empty());
+  const int64_t last_frame = truth.rbegin()->first;
+  EXPECT_TRUE(handle_until(node, [&] { return !poses.empty() && poses.back().source_utime == last_frame; }, 10))
+      << "no HAND_POSE for the last frame within 10 s\n" << tracker.output();
   tracker.terminate();
   int tracking = 0, compared = 0;
   std::vector<double> err;

@@ -3,7 +3,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "vsgrasp/common/image_convert.hpp"
+#include "vsgrasp/vision/image_convert.hpp"
 
 using namespace vsgrasp;
 

@@ -12,12 +12,12 @@
 
 #include "servo_world.hpp"
 #include "support/test_support.hpp"
-#include "vsgrasp/common/handle_until.hpp"
+#include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/camera_info_t.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
 #include "vsgrasp/image_t.hpp"
 #include "vsgrasp/joint_command_t.hpp"
+#include "vsgrasp/lcm/handle_until.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/servo/servo_state_machine.hpp"
 #include "vsgrasp/servo_control_t.hpp"
 #include "vsgrasp/servo_status_t.hpp"
@@ -180,7 +180,7 @@ TEST(ServoBoundary, TheServoProcessOutlivesFarFutureUtimes) {
   auto one_image = [&] {
     w.utime += 66667;
     node.publish("ROBOT_STATE", w.state());
-    std::this_thread::sleep_for(10ms);
+    std::this_thread::sleep_for(10ms);  // paced on purpose: the state ahead of the poses, as the trackers answer later
     node.publish("OBJECT_POSE", w.object_pose());
     node.publish("HAND_POSE", w.hand_pose());
     const int64_t u = w.utime;

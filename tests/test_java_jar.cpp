@@ -5,7 +5,7 @@
 
 #include "lcmtypes_fill.hpp"
 #include "support/test_support.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::test;
@@ -21,7 +21,7 @@ TEST(JavaJar, DecodesMessagePublishedByCpp) {
   // Publish until the Java side has it (its subscription may lag "ready").
   for (int i = 0; i < 200 && java.running(); ++i) {
     node.publish("HAND_POSE", m);
-    std::this_thread::sleep_for(50ms);
+    std::this_thread::sleep_for(50ms);  // a resend every 50 ms until the Java side exits
   }
   EXPECT_EQ(java.wait(10s), 0) << java.output();
   EXPECT_NE(java.output().find("decoded HAND_POSE source_utime=1234567 status=1 detector=roundel z=0.41 "

@@ -6,9 +6,9 @@
 
 #include "lcmtypes_fill.hpp"
 #include "support/test_support.hpp"
-#include "vsgrasp/common/handle_until.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/base/clock.hpp"
+#include "vsgrasp/lcm/handle_until.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 
 using namespace vsgrasp;
 

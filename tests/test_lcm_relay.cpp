@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "support/test_support.hpp"
-#include "vsgrasp/common/clock.hpp"
+#include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/lcm_relay/relay.hpp"
 
 using namespace vsgrasp;
@@ -263,7 +263,7 @@ TEST(Relay, DelayKeepsOrderReorderOvertakes) {
   EXPECT_GT(held_delay, 0.05);
 }
 
-TEST(Relay, AnyBytesAnyChannelNoCrash) {
+TEST(Relay, AnyBytesAnyChannelEveryMessageAccountedFor) {
   Relay relay(RelayRoutes(), FaultModel({parse_fault_spec("*:drop=0.5,delay=0.01,duplicate=0.5")}, 1), 1000);
   int sent = 0;
   auto publish = [&](Side, const std::string&, const uint8_t*, std::size_t) { return ++sent, true; };
@@ -272,7 +272,20 @@ TEST(Relay, AnyBytesAnyChannelNoCrash) {
   relay.on_message(Side::Robot, std::string("\x01\xff weird", 8), big.data(), 1, 0);
   for (int i = 0; i < 50; ++i) relay.on_message(Side::Robot, "CAMERA_BOTTOM", big.data(), big.size(), i);
   relay.release_due(1000000, publish);
-  EXPECT_GT(relay.stats().total(Side::Robot).overflow, 0u);  // 1000 bytes of queue: most refused, counted
+  // Every message accounted for: heard = routed + ignored; each routed one
+  // dropped, or its copies (1, 2 with a duplicate) sent or refused by the full queue.
+  const ChannelCounters t = relay.stats().total(Side::Robot);
+  EXPECT_EQ(t.received + relay.stats().ignored, 52u);
+  EXPECT_EQ(t.sent + t.overflow, t.received - t.dropped + t.duplicated);
+  EXPECT_EQ(t.sent, static_cast<uint64_t>(sent));
+  EXPECT_EQ(t.publish_errors, 0u);
+  // 1000 bytes of queue and nothing released before the end: one 600-byte
+  // image at most went through, the rest were refused and counted.
+  const ChannelCounters cam = relay.stats().all().at({Side::Robot, "CAMERA_BOTTOM"});
+  EXPECT_EQ(cam.received, 50u);
+  EXPECT_LE(cam.sent, 1u);
+  EXPECT_GT(cam.overflow, 0u);
+  EXPECT_EQ(cam.sent + cam.overflow, cam.received - cam.dropped + cam.duplicated);
   EXPECT_GT(sent, 0);
 }
 

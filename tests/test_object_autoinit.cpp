@@ -6,11 +6,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include "support/test_support.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
 #include "vsgrasp/joint_command_t.hpp"
+#include "vsgrasp/object_tracker/keypoint_file.hpp"
 #include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
 #include "vsgrasp/object_tracker/object_tracker.hpp"
-#include "vsgrasp/sim/simulator.hpp"
+#include "vsgrasp/sim_app/simulator.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::test;
@@ -43,7 +44,7 @@ vpHomogeneousMatrix true_cMo(sim::Simulator& sim) {
 
 TEST(ObjectAutoInit, FindsTheBoxInARenderWithinOneCentimetreAndFiveDegrees) {
   auto kp = std::make_shared<object::KeypointInitialiser>();
-  kp->load(source_path("models/box_keypoints.bin"));
+  kp->load(object::box_keypoints_path());
   sim::Simulator sim(sim_options(), {});
   cv::RNG rng(3);
   int found = 0;
@@ -87,7 +88,7 @@ TEST(ObjectAutoInit, FindsTheBoxInARenderWithinOneCentimetreAndFiveDegrees) {
 
 TEST(ObjectAutoInit, OneSecondOfOcclusionGoesLostThenBackToTracking) {
   auto kp = std::make_shared<object::KeypointInitialiser>();
-  kp->load(source_path("models/box_keypoints.bin"));
+  kp->load(object::box_keypoints_path());
   sim::Simulator sim(sim_options(), {});
   sim::Scenario s;
   s.robot_x = s.box_x - 0.45;

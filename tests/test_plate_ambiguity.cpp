@@ -1,14 +1,14 @@
 // The hand tracker never publishes a wrong pose as TRACKING: the planar pose
 // ambiguity at low tilt and confusable marker orderings, on frames of the
-// benchmark's own plate renderer (tools/bench/plate_renderer.hpp) with
+// benchmark's own plate renderer (tools/plate_renderer/) with
 // Pepper's bottom-camera intrinsics and distortion.
 #include <gtest/gtest.h>
 
-#include "plate_renderer.hpp"
+#include "vsgrasp/plate_renderer/plate_renderer.hpp"
 #include "support/test_support.hpp"
-#include "vsgrasp/common/calibration_file.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
+#include "vsgrasp/vision/calibration_file.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::hand;

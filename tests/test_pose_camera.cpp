@@ -5,8 +5,8 @@
 #include <limits>
 #include <visp3/core/vpMeterPixelConversion.h>
 
-#include "vsgrasp/common/camera_model.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 using namespace vsgrasp;
 

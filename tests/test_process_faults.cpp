@@ -8,13 +8,13 @@
 #include <cmath>
 
 #include "support/test_support.hpp"
+#include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/base_command_t.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
 #include "vsgrasp/fault_campaign/fault_trial.hpp"
 #include "vsgrasp/image_t.hpp"
 #include "vsgrasp/joint_command_t.hpp"
 #include "vsgrasp/joint_state_t.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/sim_status_t.hpp"
 #include "vsgrasp/trials/trial_recorder.hpp"
 

@@ -14,7 +14,8 @@
 #include "bot_procman/printf_t.hpp"
 #include "bot_procman/sheriff_cmd2_t.hpp"
 #include "support/test_support.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/lcm/handle_until.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/procman/protocol.hpp"
 #include "vsgrasp/procman/sheriff.hpp"
 
@@ -219,9 +220,19 @@ TEST(ProcmanProtocol, SheriffAndDeputyInSeparateProcesses) {
 TEST(ProcmanProtocol, SecondDeputyOfTheSameNameGivesUp) {
   const std::string url = private_lcm_url();
   Subprocess first({binary_path("vsgrasp-procman"), "--deputy", "--name", "twin", "--lcm-url", url});
-  std::this_thread::sleep_for(2s);  // past its discovery period
-  Subprocess second({binary_path("vsgrasp-procman"), "--deputy", "--name", "twin", "--lcm-url", url});
   LcmNode node(url);
+  // The first is past its discovery period once it reports (to a sheriff's discovery).
+  int first_reports = 0;
+  node.subscribe<bot_procman::info2_t>(kInfoChannel, [&](const bot_procman::info2_t& m, const MessageInfo&) {
+    first_reports += m.host == "twin";
+  });
+  const auto ready_by = std::chrono::steady_clock::now() + 10s;
+  while (first_reports == 0 && std::chrono::steady_clock::now() < ready_by) {
+    node.publish(kDiscoverChannel, Sheriff::make_discovery(now_utime()));
+    handle_until(node, [&] { return first_reports > 0; }, 0.2);
+  }
+  ASSERT_GT(first_reports, 0) << "the first deputy never reported in 10 s\n" << first.output();
+  Subprocess second({binary_path("vsgrasp-procman"), "--deputy", "--name", "twin", "--lcm-url", url});
   // a sheriff's discovery makes the first deputy report: the second sees it
   const auto until = std::chrono::steady_clock::now() + 3s;
   while (std::chrono::steady_clock::now() < until && second.running()) {
@@ -293,7 +304,7 @@ TEST(ProcmanProtocol, SigtermStopsEverythingTheSheriffStarted) {
   ASSERT_TRUE(pm.wait_for_output("script \"up\" completed", 10s)) << pm.output();
   pid_t pid = 0;
   for (int i = 0; i < 100 && pid <= 0; ++i) {
-    std::this_thread::sleep_for(20ms);
+    std::this_thread::sleep_for(20ms);  // polls for the pid file, for up to 2 s
     std::ifstream(pidfile) >> pid;
   }
   ASSERT_GT(pid, 0);

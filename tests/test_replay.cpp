@@ -17,11 +17,13 @@
 
 #include "recorded_run.hpp"
 #include "sim_fixtures.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/base/clock.hpp"
+#include "vsgrasp/image_t.hpp"
+#include "vsgrasp/lcm/handle_until.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/sim_control_t.hpp"
 #include "vsgrasp/tracked_pose_t.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::test;
@@ -97,12 +99,15 @@ TEST(Replay, TrackersOnALoggedSimulatedRunReproduceTheirPoses) {
   // What the log holds: the images and the poses of the run.
   PoseMap hands, objects;
   int images = 0;
+  int64_t last_image = 0;  // utime of the last logged image
   {
     lcm::LogFile lf(log, "r");
     ASSERT_TRUE(lf.good());
     for (const lcm::LogEvent* ev = lf.readNextEvent(); ev; ev = lf.readNextEvent()) {
       if (ev->channel == "CAMERA_BOTTOM") {
         ++images;
+        image_t img;
+        if (img.decode(ev->data, 0, ev->datalen) > 0) last_image = std::max(last_image, img.utime);
       } else if (ev->channel == "OBJECT_POSE" || ev->channel == "HAND_POSE") {
         tracked_pose_t p;
         if (p.decode(ev->data, 0, ev->datalen) > 0) (ev->channel == "OBJECT_POSE" ? objects : hands)[p.source_utime] = p;
@@ -126,8 +131,10 @@ TEST(Replay, TrackersOnALoggedSimulatedRunReproduceTheirPoses) {
     const int64_t end = wall_utime() + 40000000;
     while (player.running() && wall_utime() < end) node.handle(0.02);
     EXPECT_EQ(player.wait(1s), 0) << player.output();
-    const int64_t drain = wall_utime() + 1500000;  // the trackers' last poses
-    while (wall_utime() < drain) node.handle(0.05);
+    // Both trackers answer the last image played (each processes the newest one).
+    EXPECT_TRUE(handle_until(node, [&] { return hands2.count(last_image) && objects2.count(last_image); }, 15))
+        << "no answer of both trackers to the last image (utime " << last_image << ") in 15 s\n"
+        << hand.output() << object.output();
     hand.terminate();
     object.terminate();
     std::printf("replay: %s\n", object.output().c_str());

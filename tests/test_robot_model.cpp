@@ -1,4 +1,4 @@
-// The nominal kinematic model from models/pepper.urdf: facts of DESIGN.md,
+// The nominal kinematic model from models/pepper.urdf: the Pepper facts of docs/architecture.md,
 // and Jacobians against finite differences of the forward kinematics.
 #include <gtest/gtest.h>
 
@@ -41,7 +41,7 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> numeric_jacobian(const KinematicChain& 
 }
 }  // namespace
 
-TEST(RobotModel, PepperFactsFromDesign) {
+TEST(RobotModel, PepperFactsOfTheArchitecturePage) {
   auto m = pepper();
   const JointInfo& sp = m->joint("RShoulderPitch");
   EXPECT_NEAR(sp.lower, -2.08567, 1e-9);

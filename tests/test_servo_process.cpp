@@ -8,10 +8,10 @@
 
 #include "servo_world.hpp"
 #include "support/test_support.hpp"
-#include "vsgrasp/common/handle_until.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/joint_command_t.hpp"
+#include "vsgrasp/lcm/handle_until.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/servo_control_t.hpp"
 #include "vsgrasp/servo_status_t.hpp"
 

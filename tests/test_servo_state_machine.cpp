@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "servo_world.hpp"
-#include "vsgrasp/common/config.hpp"
+#include "vsgrasp/files/config.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::servo;
@@ -22,7 +22,7 @@ struct Fixture {
   std::unique_ptr<ServoStateMachine> sm;
   std::vector<std::string> transitions;
 
-  explicit Fixture(const std::string& mode = "pbvs", ServoConfig cfg = {}) {
+  explicit Fixture(ServoMode mode = ServoMode::Pbvs, ServoConfig cfg = {}) {
     offset = test::taught_offset_in(world);
     // The robot starts 0.3 m back and 0.15 m left of the taught pose, turned a little; the arm at rest.
     test::ServoWorld fresh;
@@ -81,7 +81,7 @@ TEST(ServoStateMachine, OpenLoopMissesWithOffsetsThatPbvsAbsorbs) {
   // 2 deg on every joint: the open-loop grasp lands off the box; PBVS does not.
   double miss[2];
   for (int m = 0; m < 2; ++m) {
-    Fixture f(m == 0 ? "open-loop" : "pbvs");
+    Fixture f(m == 0 ? ServoMode::OpenLoop : ServoMode::Pbvs);
     f.world.arm_offset << 0.035, 0.035, -0.035, 0.035, 0.035;
     f.world.head_offset << -0.035, 0.035;
     f.start();
@@ -89,7 +89,58 @@ TEST(ServoStateMachine, OpenLoopMissesWithOffsetsThatPbvsAbsorbs) {
     miss[m] = f.world.grasp_miss();
   }
   EXPECT_GT(miss[0], 0.01) << "open-loop miss " << miss[0];
+  Fixture f(ServoMode::OpenLoop);
+  f.start();
+  EXPECT_EQ(f.cycle().status.mode, "open-loop");
   EXPECT_LT(miss[1], 0.005) << "PBVS miss " << miss[1];
+}
+
+TEST(ServoStateMachine, EveryStartSearchesFromTheSameSide) {
+  // ACQUIRE's scratch is made afresh by START: the head sweep starts towards
+  // search_yaw_min whichever way the last grasp's sweep was going.
+  Fixture f;
+  const ServoConfig& k = f.sm->config();
+  f.start();
+  ServoCycle cy = f.cycle(false, false);  // no object pose: search
+  ASSERT_EQ(cy.status.state, S::STATE_ACQUIRE);
+  EXPECT_DOUBLE_EQ(cy.commands.head[0], -k.search_head_speed);
+  for (int i = 0; i < 15 * 20 && cy.commands.head[0] < 0; ++i) cy = f.cycle(false, false);
+  ASSERT_DOUBLE_EQ(cy.commands.head[0], k.search_head_speed) << "the sweep never turned";
+  servo_control_t c{};
+  c.command = servo_control_t::COMMAND_STOP;
+  ASSERT_EQ(f.sm->on_control(c, f.world.utime), "");
+  c.command = servo_control_t::COMMAND_RESET;
+  ASSERT_EQ(f.sm->on_control(c, f.world.utime), "");
+  f.start();
+  cy = f.cycle(false, false);
+  ASSERT_EQ(cy.status.state, S::STATE_ACQUIRE);
+  EXPECT_DOUBLE_EQ(cy.commands.head[0], -k.search_head_speed);
+}
+
+TEST(ServoStateMachine, HoldKeepsTheStagesPhaseAndAResumeGoesOnFromIt) {
+  Fixture f;
+  f.start();
+  ASSERT_TRUE(f.run_until(S::STATE_ARM_PREPARE, 15 * 60)) << f.log();
+  for (int i = 0; i < 15 * 20 && f.sm->servo_state().phase() != Phase::Rise; ++i) f.cycle();
+  ASSERT_EQ(f.sm->servo_state().phase(), Phase::Rise) << f.log();
+  ASSERT_TRUE(f.sm->servo_state().run.plan.has_value());
+  // The robot state goes stale: HOLD, with ARM_PREPARE's scratch kept.
+  ServoCycle cy = f.sm->step(f.world.utime, f.world.utime);
+  for (int i = 0; i < 10 && cy.status.state != S::STATE_HOLD; ++i) {
+    f.world.apply(cy.commands);
+    cy = f.sm->step(f.world.utime, f.world.utime);
+  }
+  f.world.apply(cy.commands);
+  ASSERT_EQ(cy.status.state, S::STATE_HOLD) << f.log();
+  EXPECT_EQ(cy.status.stage, S::STAGE_ARM);
+  EXPECT_EQ(f.sm->servo_state().hold.resume, S::STATE_ARM_PREPARE);
+  EXPECT_EQ(f.sm->servo_state().phase(), Phase::Rise);
+  // Back: ARM_PREPARE goes on rising, not from the head move again.
+  cy = f.cycle();
+  EXPECT_EQ(cy.status.state, S::STATE_ARM_PREPARE) << cy.status.transition_reason;
+  EXPECT_NE(f.sm->servo_state().phase(), Phase::HeadToTaught);
+  EXPECT_NE(f.sm->servo_state().phase(), Phase::Look);
+  EXPECT_TRUE(f.run_until(S::STATE_DONE, 15 * 90)) << f.log();
 }
 
 TEST(ServoStateMachine, LostObjectHoldsWithinOneCycleAndResumes) {
@@ -118,7 +169,7 @@ TEST(ServoStateMachine, LostObjectHoldsWithinOneCycleAndResumes) {
 TEST(ServoStateMachine, StaleInputsHoldThenGiveUp) {
   ServoConfig cfg;
   cfg.hold_timeout = 1.0;
-  Fixture f("pbvs", cfg);
+  Fixture f(ServoMode::Pbvs, cfg);
   f.start();
   ASSERT_TRUE(f.run_until(S::STATE_BASE_APPROACH, 300));
   // The object tracker stops publishing: within 0.2 s the object is stale.
@@ -168,7 +219,7 @@ TEST(ServoStateMachine, EveryFailurePathEndsInASafeStop) {
   for (int which = 0; which < 3; ++which) {
     ServoConfig cfg;
     cfg.base_timeout = 1.0;
-    Fixture f("pbvs", cfg);
+    Fixture f(ServoMode::Pbvs, cfg);
     f.start();
     ASSERT_TRUE(f.run_until(S::STATE_BASE_APPROACH, 300));
     f.cycle();
@@ -194,7 +245,7 @@ TEST(ServoStateMachine, EveryFailurePathEndsInASafeStop) {
 TEST(ServoStateMachine, JointLimitDangerStops) {
   ServoConfig cfg;
   cfg.joint_danger_margin = 1.0;  // any arm joint within 1 rad of a limit is "danger"
-  Fixture f("pbvs", cfg);
+  Fixture f(ServoMode::Pbvs, cfg);
   f.start();
   ASSERT_TRUE(f.run_until(S::STATE_FAILED, 15 * 90)) << f.log();
   EXPECT_NE(f.transitions.back().find("joint-limit"), std::string::npos) << f.log();
@@ -300,7 +351,7 @@ TEST(ServoConfig, FileOverridesAndErrorsNameTheLine) {
   std::ofstream(path) << "arm_gain: [0.7, 0.08, 3]\nmode: open-loop\n";
   ServoConfig c = load_servo_config(path);
   EXPECT_DOUBLE_EQ(c.arm_gain.l0, 0.7);
-  EXPECT_EQ(c.mode, "open-loop");
+  EXPECT_EQ(c.mode, ServoMode::OpenLoop);
   std::ofstream(path) << "arm_gain: [0.7, 0.08, 3]\nstale_bund: 0.3\n";
   try {
     load_servo_config(path);
@@ -309,6 +360,21 @@ TEST(ServoConfig, FileOverridesAndErrorsNameTheLine) {
     EXPECT_NE(std::string(e.what()).find(":2"), std::string::npos) << e.what();
   }
   std::ofstream(path) << "arm_gain: [0.05, 0.08, 3]\n";
+  EXPECT_THROW(load_servo_config(path), ConfigError);
+  // The mode by its name, the arrays by their length; an unknown mode names its line.
+  std::ofstream(path) << "mode: pbvs\narm_ik_seed: [0.2, -0.3, 0.1, 0.5, 0.0]\nvia_point_tolerance: 0.02\n";
+  c = load_servo_config(path);
+  EXPECT_EQ(c.mode, ServoMode::Pbvs);
+  EXPECT_DOUBLE_EQ(c.arm_ik_seed[0], 0.2);
+  EXPECT_DOUBLE_EQ(c.via_point_tolerance, 0.02);
+  std::ofstream(path) << "stale_bound: 0.2\nmode: sideways\n";
+  try {
+    load_servo_config(path);
+    FAIL() << "an unknown mode was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(":2"), std::string::npos) << e.what();
+  }
+  std::ofstream(path) << "hand_move_weights: [1, 1, 1, 0.3]\n";
   EXPECT_THROW(load_servo_config(path), ConfigError);
   std::remove(path);
   EXPECT_NO_THROW(load_servo_config(test::source_path("processes/servo/servo.yaml")));

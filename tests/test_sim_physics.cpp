@@ -5,8 +5,8 @@
 #include <random>
 
 #include "sim_fixtures.hpp"
-#include "vsgrasp/sim/bullet_robot.hpp"
-#include "vsgrasp/sim/sim_world.hpp"
+#include "vsgrasp/sim_physics/bullet_robot.hpp"
+#include "vsgrasp/sim_physics/sim_world.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::sim;

@@ -4,15 +4,15 @@
 
 #include <cmath>
 #include <fstream>
-#include <thread>
 
 #include "support/test_support.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/camera_info_t.hpp"
 #include "vsgrasp/image_t.hpp"
 #include "vsgrasp/joint_command_t.hpp"
 #include "vsgrasp/joint_state_t.hpp"
+#include "vsgrasp/lcm/handle_until.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/sim_control_t.hpp"
 #include "vsgrasp/sim_status_t.hpp"
 #include "vsgrasp/sim_truth_t.hpp"
@@ -98,10 +98,17 @@ TEST(SimProcess, RealtimeRatesAndPausedStepping) {
   const double span = (last_state - first_state) * 1e-6;
   EXPECT_NEAR(states / span, 50.0, 3.0);
 
-  // Paused, then three camera periods on order.
-  Subprocess paused(sim_argv(url, {"--paused", "--duration", "5"}));
-  std::this_thread::sleep_for(1500ms);
+  // Paused, then three camera periods on order. Ready once the paused
+  // simulator's SIM_STATUS arrives: it listens to SIM_CONTROL by then.
+  int paused_statuses = 0;
+  node.subscribe<sim_status_t>("SIM_STATUS", [&](const sim_status_t& st, const MessageInfo&) {
+    if (st.paused) ++paused_statuses;
+  });
   images = 0;
+  Subprocess paused(sim_argv(url, {"--paused", "--duration", "5"}));
+  ASSERT_TRUE(handle_until(node, [&] { return paused_statuses > 0; }, 30))
+      << "no paused SIM_STATUS in 30 s\n" << paused.output();
+  EXPECT_EQ(images, 0) << "a paused simulator sent images";
   sim_control_t step;
   step.utime = wall_utime();
   step.command = sim_control_t::COMMAND_STEP;
@@ -110,8 +117,12 @@ TEST(SimProcess, RealtimeRatesAndPausedStepping) {
   step.scenario.randomise = false;
   step.scenario.num_start_joints = 0;
   node.publish("SIM_CONTROL", step);
-  const int64_t until = wall_utime() + 3000000;
-  while (wall_utime() < until) node.handle(0.05);
+  ASSERT_TRUE(handle_until(node, [&] { return images >= 3; }, 10)) << images << " images\n" << paused.output();
+  // Paused again after the third: the next paused SIM_STATUS comes after it
+  // (one socket, in order), and no fourth image before it.
+  const int before = paused_statuses;
+  ASSERT_TRUE(handle_until(node, [&] { return paused_statuses > before; }, 10))
+      << "not paused again after 3 steps\n" << paused.output();
   EXPECT_EQ(images, 3);
   paused.terminate();
 }

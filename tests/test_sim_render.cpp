@@ -6,11 +6,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sim_fixtures.hpp"
-#include "vsgrasp/sim/camera_effects.hpp"
-#include "vsgrasp/sim/gl_renderer.hpp"
-#include "vsgrasp/sim/scene_renderer.hpp"
-#include "vsgrasp/sim/sim_world.hpp"
-#include "vsgrasp/sim/simulator.hpp"
+#include "vsgrasp/sim_app/scene_renderer.hpp"
+#include "vsgrasp/sim_app/simulator.hpp"
+#include "vsgrasp/sim_physics/sim_world.hpp"
+#include "vsgrasp/sim_render/camera_effects.hpp"
+#include "vsgrasp/sim_render/gl_renderer.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::sim;

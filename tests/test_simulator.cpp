@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "sim_fixtures.hpp"
-#include "vsgrasp/sim/simulator.hpp"
+#include "vsgrasp/sim_app/simulator.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::sim;

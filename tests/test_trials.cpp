@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +14,7 @@
 #include "support/test_support.hpp"
 #include "vsgrasp/servo_control_t.hpp"
 #include "vsgrasp/trials/binaries.hpp"
+#include "vsgrasp/trials/csv_reader.hpp"
 #include "vsgrasp/trials/csv_writer.hpp"
 #include "vsgrasp/trials/gnuplot_scripts.hpp"
 #include "vsgrasp/trials/job.hpp"
@@ -359,36 +362,55 @@ TEST(Summary, PerGroupStatistics) {
   EXPECT_DOUBLE_EQ(s.mean, 4.0);
 }
 
-TEST(Writers, TrialsCsvHasOneRowPerTrialAndQuotes) {
+TEST(Writers, TrialsCsvReadsBackRowByRow) {
   std::ostringstream os;
   write_trials_csv(os, campaign());
   std::istringstream is(os.str());
-  std::string header, line;
-  std::getline(is, header);
-  const auto columns = std::count(header.begin(), header.end(), ',') + 1;
-  int rows = 0;
-  while (std::getline(is, line)) {
-    ++rows;
-    // Count commas outside quotes.
-    int commas = 0;
-    bool quoted = false;
-    for (char ch : line) {
-      if (ch == '"') quoted = !quoted;
-      else if (ch == ',' && !quoted) ++commas;
-    }
-    EXPECT_EQ(commas + 1, columns) << line;
-  }
-  EXPECT_EQ(rows, 4);
-  EXPECT_NE(os.str().find("\"vsgrasp-sim exited with 1, \"\"oops\"\"\""), std::string::npos);
-  EXPECT_NE(header.find("time_ARM_SERVO_s"), std::string::npos);
+  std::vector<CsvRow> rows;
+  ASSERT_NO_THROW(rows = read_csv(is)) << os.str();  // every row as many fields as the header
+  ASSERT_EQ(rows.size(), 4u);
+  const CsvRow& a = rows[0];  // successful_trial()
+  EXPECT_EQ(a.at("trial"), "0");
+  EXPECT_EQ(a.at("group"), "pbvs");
+  EXPECT_EQ(a.at("mode"), "pbvs");
+  EXPECT_EQ(a.at("seed"), "10");
+  EXPECT_EQ(a.at("success"), "1");
+  EXPECT_EQ(a.at("reached_grasp"), "1");
+  EXPECT_DOUBLE_EQ(std::stod(a.at("time_to_grasp_s")), 12.0);
+  EXPECT_DOUBLE_EQ(std::stod(a.at("total_time_s")), 16.9);
+  EXPECT_DOUBLE_EQ(std::stod(a.at("final_error_mm")), 2.0);
+  EXPECT_NEAR(std::stod(a.at("final_error_deg")), 0.01 * 180 / M_PI, 1e-6);
+  EXPECT_EQ(a.at("final_state"), "DONE");
+  EXPECT_EQ(a.at("sim_outcome"), "SUCCESS");
+  EXPECT_EQ(a.at("failure_cause"), "");
+  EXPECT_DOUBLE_EQ(std::stod(a.at("time_ARM_SERVO_s")), 4.0);
+  EXPECT_DOUBLE_EQ(std::stod(a.at("time_HOLD_s")), 1.0);
+  const CsvRow& b = rows[1];  // a time-out: no time to grasp
+  EXPECT_EQ(b.at("success"), "0");
+  EXPECT_EQ(b.at("time_to_grasp_s"), "");
+  EXPECT_EQ(b.at("failure_category"), "time-out in ARM_SERVO after # s");
+  EXPECT_EQ(b.at("failure_cause"), "time-out in ARM_SERVO after 30.0 s");
+  EXPECT_EQ(rows[2].at("group"), "open-loop");
+  EXPECT_EQ(rows[2].at("failure_cause"), "hand closed on nothing (RHand 0.021)");
+  // A cause with a comma and quotes survives the quoting.
+  EXPECT_EQ(rows[3].at("harness_error"), "1");
+  EXPECT_EQ(rows[3].at("failure_cause"), "vsgrasp-sim exited with 1, \"oops\"");
   EXPECT_EQ(csv_number(kNaN), "");
+
   std::ostringstream cyc;
   write_cycles_csv(cyc, campaign()[0]);
-  const std::string cycles = cyc.str();
-  EXPECT_EQ(std::count(cycles.begin(), cycles.end(), '\n'), 11);
+  std::istringstream cis(cyc.str());
+  std::vector<CsvRow> cycles;
+  ASSERT_NO_THROW(cycles = read_csv(cis)) << cyc.str();
+  ASSERT_EQ(cycles.size(), 10u);  // one per servo status after START
+  EXPECT_DOUBLE_EQ(std::stod(cycles[0].at("t_s")), 0.0);
+  EXPECT_EQ(cycles[0].at("state"), std::to_string(S::STATE_ACQUIRE));
+  EXPECT_DOUBLE_EQ(std::stod(cycles[0].at("v_RElbowRoll")), 0.25);
+  EXPECT_DOUBLE_EQ(std::stod(cycles[0].at("v_RShoulderPitch")), 0.0);
+  EXPECT_DOUBLE_EQ(std::stod(cycles[0].at("gain")), 0.3);
 }
 
-TEST(Writers, JsonIsWellFormedEnough) {
+TEST(Writers, SummaryJsonParsesWithEveryFieldAndValue) {
   TrialsOptions o;
   o.trials = 2;
   o.sweep_linf = {0.02};
@@ -402,35 +424,77 @@ TEST(Writers, JsonIsWellFormedEnough) {
   records.push_back(s);
   std::ostringstream os;
   write_summary_json(os, o, summarise(records), info);
-  const std::string j = os.str();
-  // Balanced braces and brackets outside strings, no NaN.
-  int braces = 0, brackets = 0;
-  bool in_string = false, escape = false;
-  for (char c : j) {
-    if (in_string) {
-      if (escape) escape = false;
-      else if (c == '\\') escape = true;
-      else if (c == '"') in_string = false;
-      continue;
-    }
-    if (c == '"') in_string = true;
-    braces += c == '{' ? 1 : c == '}' ? -1 : 0;
-    brackets += c == '[' ? 1 : c == ']' ? -1 : 0;
-    ASSERT_GE(braces, 0);
-  }
-  EXPECT_EQ(braces, 0);
-  EXPECT_EQ(brackets, 0);
-  EXPECT_FALSE(in_string);
-  EXPECT_EQ(j.find("nan"), std::string::npos);
-  EXPECT_NE(j.find("\"pbvs\": {"), std::string::npos);
-  EXPECT_NE(j.find("\"open-loop\": {"), std::string::npos);
-  EXPECT_NE(j.find("\"success_rate\": 0.5"), std::string::npos);
-  EXPECT_NE(j.find("\"linf\": 0.02"), std::string::npos);
-  EXPECT_NE(j.find("\"failure_causes\": {\"time-out in ARM_SERVO after # s\": 1}"), std::string::npos);
+  nlohmann::json j;
+  ASSERT_NO_THROW(j = nlohmann::json::parse(os.str())) << os.str();
+
+  const auto& c = j.at("configuration");
+  EXPECT_EQ(c.at("trials"), 2);
+  EXPECT_EQ(c.at("seed"), o.seed);
+  EXPECT_EQ(c.at("mode"), o.mode);
+  EXPECT_EQ(c.at("jobs"), o.jobs);
+  EXPECT_TRUE(c.at("arm_gain").is_null());  // no --gain
+  EXPECT_EQ(c.at("base_gain"), nlohmann::json::parse("[0.6, 0.07, 3]"));
+  EXPECT_EQ(c.at("sweep_linf"), nlohmann::json::parse("[0.02]"));
+  EXPECT_DOUBLE_EQ(c.at("timeout_per_trial_s").get<double>(), o.timeout_per_trial);
+  EXPECT_EQ(c.at("keep_logs"), false);
+  EXPECT_EQ(c.at("simulator"), "lockstep");
+  EXPECT_TRUE(c.at("faults").is_array() && c.at("faults").empty());
+  EXPECT_NE(c.at("success_criterion").get<std::string>().find("OUTCOME_SUCCESS"), std::string::npos);
+
+  EXPECT_EQ(j.at("campaign"), nlohmann::json::parse(R"j({"planned": 4, "completed": 4, "interrupted": false,
+      "wall_seconds": 12.5, "started": "2024-01-01T00:00:00+0000"})j"));
+
+  const auto& modes = j.at("modes");
+  ASSERT_EQ(modes.size(), 2u) << modes.dump(2);
+  // pbvs: the successful trial (12 s to grasp, 2 mm / 0.01 rad, 4 s of ARM_SERVO)
+  // and a time-out.
+  const auto& p = modes.at("pbvs");
+  EXPECT_EQ(p.at("group"), "pbvs");
+  EXPECT_EQ(p.at("mode"), "pbvs");
+  EXPECT_TRUE(p.at("arm_gain").is_null());
+  EXPECT_FALSE(p.contains("linf"));  // only sweep groups have one
+  EXPECT_EQ(p.at("n"), 2);
+  EXPECT_EQ(p.at("successes"), 1);
+  EXPECT_DOUBLE_EQ(p.at("success_rate").get<double>(), 0.5);
+  EXPECT_EQ(p.at("reached_grasp"), 1);
+  EXPECT_EQ(p.at("harness_errors"), 0);
+  EXPECT_EQ(p.at("time_to_grasp").at("n"), 1);
+  EXPECT_NEAR(p.at("time_to_grasp").at("mean").get<double>(), 12.0, 1e-6);
+  EXPECT_NEAR(p.at("time_to_grasp").at("median").get<double>(), 12.0, 1e-6);
+  EXPECT_NEAR(p.at("final_error").at("mean_mm").get<double>(), 2.0, 1e-6);
+  EXPECT_NEAR(p.at("final_error").at("mean_deg").get<double>(), 0.01 * 180 / M_PI, 1e-6);
+  EXPECT_NEAR(p.at("convergence_time").at("mean").get<double>(), 4.0, 1e-6);
+  EXPECT_EQ(p.at("total_time").at("n"), 2);
+  EXPECT_NEAR(p.at("total_time").at("mean").get<double>(), (16.9 + 40) / 2, 1e-6);
+  EXPECT_EQ(p.at("failure_causes"), nlohmann::json::parse(R"j({"time-out in ARM_SERVO after # s": 1})j"));
+  // open loop: one trial that closed on nothing; the harness error is not counted.
+  const auto& ol = modes.at("open-loop");
+  EXPECT_EQ(ol.at("n"), 1);
+  EXPECT_EQ(ol.at("successes"), 0);
+  EXPECT_DOUBLE_EQ(ol.at("success_rate").get<double>(), 0.0);
+  EXPECT_EQ(ol.at("reached_grasp"), 1);
+  EXPECT_EQ(ol.at("harness_errors"), 1);
+  EXPECT_NEAR(ol.at("time_to_grasp").at("mean").get<double>(), 3.0, 1e-6);
+  EXPECT_NEAR(ol.at("final_error").at("median_mm").get<double>(), 20.0, 1e-6);
+  EXPECT_NEAR(ol.at("final_error").at("median_deg").get<double>(), 0.1 * 180 / M_PI, 1e-6);
+  EXPECT_EQ(ol.at("failure_causes"), nlohmann::json::parse(R"j({"hand closed on nothing (RHand #)": 1})j"));
+
+  const auto& sweep = j.at("sweep");
+  ASSERT_EQ(sweep.size(), 1u);
+  EXPECT_EQ(sweep[0].at("group"), "pbvs linf=0.02");
+  EXPECT_DOUBLE_EQ(sweep[0].at("linf").get<double>(), 0.02);
+  EXPECT_EQ(sweep[0].at("arm_gain"), nlohmann::json::parse("[0.6, 0.1, 3]"));  // override_gain: the spec's arm_gain
+  EXPECT_EQ(sweep[0].at("n"), 1);
+  EXPECT_DOUBLE_EQ(sweep[0].at("success_rate").get<double>(), 1.0);
+  EXPECT_TRUE(sweep[0].at("failure_causes").empty());
+
+  // The writer's own escaping and numbers read back as what they stand for.
+  const std::string odd = "a\"b\\\n\t\x01 \xc3\xa9";
   EXPECT_EQ(json_string("a\"b\\\n"), "\"a\\\"b\\\\\\n\"");
-  EXPECT_EQ(json_number(kNaN), "null");
-  EXPECT_EQ(system(("python3 -c 'import json,sys; json.loads(sys.stdin.read())' <<'EOF'\n" + j + "EOF\n").c_str()),
-            0);
+  EXPECT_EQ(nlohmann::json::parse(json_string(odd)).get<std::string>(), odd);
+  EXPECT_TRUE(nlohmann::json::parse(json_number(kNaN)).is_null());
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(json_number(12.5)).get<double>(), 12.5);
+  EXPECT_NEAR(nlohmann::json::parse(json_number(1.0 / 3)).get<double>(), 1.0 / 3, 1e-9);  // 9 significant digits
 }
 
 TEST(Writers, MarkdownTables) {
@@ -563,42 +627,74 @@ TEST(Misc, BinariesAndProgress) {
   EXPECT_NE(line.find("SUCCESS, 12.0 s to grasp"), std::string::npos) << line;
 }
 
-// The whole runner: one trial with a short time-out. The servo may not grasp
-// yet, so only the outputs are checked, not the outcome.
-TEST(TrialsProcess, OneTrialEndToEnd) {
+// The whole runner on one trial, seed 3, which grasps (about 29 s of sim
+// time, 20 s of wall time): it must succeed by the simulator's verdict
+// (SIM_STATUS OUTCOME_SUCCESS: the box lifted 5 cm and held), as trials.csv,
+// summary.json and summary.md report it. The suite's short end-to-end grasp.
+TEST(TrialsProcess, OneTrialEndToEndSucceeds) {
   for (const char* b : {"vsgrasp-trials", "vsgrasp-sim", "vsgrasp-hand-tracker", "vsgrasp-object-tracker",
                         "vsgrasp-servo"})
-    if (access(vsgrasp::test::binary_path(b).c_str(), X_OK) != 0) GTEST_SKIP() << b << " not built";
+    ASSERT_EQ(access(vsgrasp::test::binary_path(b).c_str(), X_OK), 0) << b << " not built (a dependency of test_trials)";
   const fs::path out = fs::temp_directory_path() / ("vsgrasp_trials_e2e_" + std::to_string(getpid()));
   fs::remove_all(out);
   const auto t0 = std::chrono::steady_clock::now();
   vsgrasp::test::Subprocess p({vsgrasp::test::binary_path("vsgrasp-trials"), "--trials", "1", "--jobs", "1", "--seed",
-                               "3", "--mode", "pbvs", "--out", out.string(), "--timeout-per-trial", "6",
-                               "--startup-timeout", "60", "--keep-logs", "--lcm-url",
+                               "3", "--mode", "pbvs", "--out", out.string(), "--timeout-per-trial", "60",
+                               "--startup-timeout", "60", "--keep-logs", "--no-plots", "--lcm-url",
                                vsgrasp::test::private_lcm_url()});
-  const int rc = p.wait(std::chrono::seconds(110));
+  const int rc = p.wait(std::chrono::seconds(150));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ASSERT_NE(rc, -1) << "still running after 110 s:\n" << p.output();
+  ASSERT_NE(rc, -1) << "still running after 150 s:\n" << p.output();
   EXPECT_EQ(rc, 0) << p.output();
   std::cout << "end to end: " << wall << " s wall\n";
   for (const char* f : {"trials.csv", "summary.json", "summary.md", "cycles/trial0.csv", "logs/job0/vsgrasp-sim.log",
                         "logs/job0/vsgrasp-servo.log", "logs/trial0.lcmlog"})
     EXPECT_TRUE(fs::exists(out / f)) << f << "\n" << p.output();
+  auto servo_log = [&] {
+    std::ifstream f(out / "logs/job0/vsgrasp-servo.log");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    const std::string s = ss.str();
+    return "servo log (end):\n" + s.substr(s.size() > 3000 ? s.size() - 3000 : 0);
+  };
+
   std::ifstream csv(out / "trials.csv");
-  std::string header, row, extra;
-  std::getline(csv, header);
-  std::getline(csv, row);
-  EXPECT_EQ(header.rfind("trial,group,mode,seed", 0), 0u);
-  EXPECT_EQ(row.rfind("0,pbvs,pbvs,3,", 0), 0u) << row;
-  EXPECT_FALSE(std::getline(csv, extra) && !extra.empty());
+  std::vector<CsvRow> rows;
+  ASSERT_NO_THROW(rows = read_csv(csv));
+  ASSERT_EQ(rows.size(), 1u) << p.output();
+  const CsvRow& r = rows[0];
+  EXPECT_EQ(r.at("trial"), "0");
+  EXPECT_EQ(r.at("mode"), "pbvs");
+  EXPECT_EQ(r.at("seed"), "3");
+  EXPECT_EQ(r.at("harness_error"), "0") << r.at("failure_cause") << "\n" << p.output();
+  EXPECT_EQ(r.at("timed_out"), "0") << r.at("failure_cause") << "\n" << servo_log();
+  EXPECT_EQ(r.at("sim_outcome"), "SUCCESS") << r.at("failure_cause") << "\n" << servo_log();
+  EXPECT_EQ(r.at("success"), "1") << r.at("failure_cause") << "\n" << servo_log();
+  EXPECT_EQ(r.at("reached_grasp"), "1");
+  EXPECT_EQ(r.at("failure_cause"), "");
+  ASSERT_FALSE(r.at("box_lift_mm").empty());
+  EXPECT_GE(std::stod(r.at("box_lift_mm")), 50.0);  // the simulator's criterion: lifted 5 cm
+  ASSERT_FALSE(r.at("time_to_grasp_s").empty());
+  EXPECT_LT(std::stod(r.at("time_to_grasp_s")), 60.0);
+  std::printf("seed 3: %s s to grasp, final error %s mm %s deg, box lifted %s mm\n", r.at("time_to_grasp_s").c_str(),
+              r.at("final_error_mm").c_str(), r.at("final_error_deg").c_str(), r.at("box_lift_mm").c_str());
+
   std::ifstream js(out / "summary.json");
-  std::stringstream jss;
-  jss << js.rdbuf();
-  EXPECT_NE(jss.str().find("\"n\": 1"), std::string::npos) << jss.str();
+  nlohmann::json j;
+  ASSERT_NO_THROW(j = nlohmann::json::parse(js));
+  EXPECT_EQ(j.at("configuration").at("seed"), 3);
+  EXPECT_EQ(j.at("campaign").at("completed"), 1);
+  const auto& pbvs = j.at("modes").at("pbvs");
+  EXPECT_EQ(pbvs.at("n"), 1) << pbvs.dump(2);
+  EXPECT_EQ(pbvs.at("successes"), 1) << pbvs.dump(2);
+  EXPECT_DOUBLE_EQ(pbvs.at("success_rate").get<double>(), 1.0);
+  EXPECT_EQ(pbvs.at("harness_errors"), 0);
+  EXPECT_TRUE(pbvs.at("failure_causes").empty()) << pbvs.dump(2);
+
   std::ifstream md(out / "summary.md");
   std::stringstream mds;
   mds << md.rdbuf();
   EXPECT_NE(mds.str().find("| PBVS (sim) |"), std::string::npos) << mds.str();
-  // No child left behind: the job's sim log says it stopped.
+  EXPECT_NE(mds.str().find("1 of 1 (100%)"), std::string::npos) << mds.str();
   fs::remove_all(out);
 }

@@ -19,7 +19,7 @@
 #include <set>
 #include <sstream>
 
-#include "netns_pair.hpp"
+#include "vsgrasp/netns_pair/netns_pair.hpp"
 #include "support/test_support.hpp"
 
 using namespace vsgrasp;

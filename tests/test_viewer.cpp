@@ -1,6 +1,6 @@
 // vsgrasp-viewer: the CAD edge reader, the distorted projection, the overlay
 // drawing (pixels where the overlay is and nowhere else), the utime pairing
-// (a pose is drawn on its own image only), the grasp-offset reader, the file
+// (a pose is drawn on its own image only), the servo's grasp-offset file, the file
 // sinks, and the process on a log recorded from the simulator and both
 // trackers, replayed with lcm-logplayer.
 #include <gtest/gtest.h>
@@ -21,20 +21,19 @@
 
 #include "recorded_run.hpp"
 #include "sim_fixtures.hpp"
-#include "vsgrasp/common/camera_model.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/config.hpp"
-#include "vsgrasp/common/image_convert.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/base/clock.hpp"
+#include "vsgrasp/grasp_offset/grasp_offset.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/sim_control_t.hpp"
 #include "vsgrasp/viewer/cao_model.hpp"
 #include "vsgrasp/viewer/frame_pairing.hpp"
 #include "vsgrasp/viewer/frame_sinks.hpp"
-#include "vsgrasp/viewer/grasp_offset.hpp"
 #include "vsgrasp/viewer/overlay.hpp"
 #include "vsgrasp/viewer/projector.hpp"
 #include "vsgrasp/viewer/status_panel.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/image_convert.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::viewer;
@@ -476,35 +475,35 @@ TEST(ViewerPairing, AtStartUpSourcesNotSeenYetAreWaitedFor) {
 
 // ---------------------------------------------------------------- grasp offset
 
-TEST(ViewerGraspOffset, ReadsTheUsualSpellings) {
-  const vpHomogeneousMatrix want(vpTranslationVector(0.01, -0.02, 0.09), vpRotationMatrix(vpThetaUVector(0.1, 0.2, -0.3)));
-  auto close_to = [&](const vpHomogeneousMatrix& M) { return translation_distance(M, want) < 1e-9 && rotation_distance(M, want) < 1e-9; };
-  EXPECT_TRUE(close_to(grasp_offset_from_config(*parse_yaml("oMh: {t: [0.01, -0.02, 0.09], thetau: [0.1, 0.2, -0.3]}", "a"))));
-  EXPECT_TRUE(close_to(grasp_offset_from_config(*parse_yaml("oMh:\n  translation: [0.01, -0.02, 0.09]\n  theta_u: [0.1, 0.2, -0.3]\n", "b"))));
-  EXPECT_TRUE(close_to(grasp_offset_from_config(*parse_yaml("t: [0.01, -0.02, 0.09]\nthetau: [0.1, 0.2, -0.3]\n", "c"))));
-  EXPECT_TRUE(close_to(grasp_offset_from_config(*parse_yaml("oMh: [0.01, -0.02, 0.09, 0.1, 0.2, -0.3]", "d"))));
-  std::ostringstream rows, flat;
-  rows << "oMh:\n";
-  flat << "oMh: {matrix: [";
-  for (unsigned i = 0; i < 4; ++i) {
-    rows << "  - [";
-    for (unsigned j = 0; j < 4; ++j) {
-      rows << std::setprecision(17) << want[i][j] << (j < 3 ? ", " : "]\n");
-      flat << std::setprecision(17) << want[i][j] << (i * 4 + j < 15 ? ", " : "]}");
-    }
-  }
-  EXPECT_TRUE(close_to(grasp_offset_from_config(*parse_yaml(rows.str(), "e"))));
-  EXPECT_TRUE(close_to(grasp_offset_from_config(*parse_yaml(flat.str(), "f"))));
-  const vpQuaternionVector q(want.getRotationMatrix());
-  std::ostringstream qs;
-  qs << std::setprecision(17) << "oMh: {t: [0.01, -0.02, 0.09], quaternion: [" << q.w() << ", " << q.x() << ", " << q.y() << ", " << q.z() << "]}";
-  EXPECT_TRUE(close_to(grasp_offset_from_config(*parse_yaml(qs.str(), "g"))));
-  // No rotation: identity.
-  EXPECT_NEAR(rotation_distance(grasp_offset_from_config(*parse_yaml("oMh: {t: [0, 0, 0.1]}", "h")), vpHomogeneousMatrix()), 0, 1e-12);
-  EXPECT_THROW(grasp_offset_from_config(*parse_yaml("oMh: {t: [0, 0]}", "i")), ConfigError);
-  EXPECT_THROW(grasp_offset_from_config(*parse_yaml("oMh: [1, 2, 3]", "j")), ConfigError);
-  EXPECT_THROW(grasp_offset_from_config(*parse_yaml("oMh: [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]", "k")), ConfigError);
-  EXPECT_FALSE(load_grasp_offset("/nonexistent/grasp_offset.yaml"));
+// The viewer reads models/grasp_offset.yaml with the servo's reader (one
+// format, one reader): what the servo's teach writes is drawn, and a file the
+// servo would refuse is refused with the servo's file:line message.
+TEST(ViewerGraspOffset, ReadsTheServosFileWithTheServosReader) {
+  const std::string dir = ::testing::TempDir() + "/viewer_grasp_offset";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto run_viewer = [&](const std::string& file) {
+    Subprocess v({binary_path("vsgrasp-viewer"), "--lcm-url", private_lcm_url(), "--headless", "--duration", "0.2",
+                  "--grasp-offset", file});
+    EXPECT_EQ(v.wait(10s), 0) << v.output();
+    return v.output();
+  };
+  servo::GraspOffset taught;
+  taught.oMh_star = vpHomogeneousMatrix(vpTranslationVector(0.01, -0.02, 0.09), vpThetaUVector(0.1, 0.2, -0.3));
+  taught.cMdBox = vpHomogeneousMatrix(vpTranslationVector(0.02, 0.05, 0.35), vpThetaUVector(3.0, 0, 0));
+  taught.head_yaw = -0.3;
+  taught.head_pitch = 0.2;
+  servo::save_grasp_offset(taught, dir + "/taught.yaml");
+  std::string out = run_viewer(dir + "/taught.yaml");
+  EXPECT_NE(out.find("desired hand frame from " + dir + "/taught.yaml"), std::string::npos) << out;
+  EXPECT_EQ(out.find("grasp offset not used"), std::string::npos) << out;
+  // Only oMh, as 6 numbers: not the servo's format (it needs cMdBox and head too).
+  std::ofstream(dir + "/not_the_servos.yaml") << "oMh: [0.01, -0.02, 0.09, 0.1, 0.2, -0.3]\n";
+  out = run_viewer(dir + "/not_the_servos.yaml");
+  EXPECT_NE(out.find("grasp offset not used: " + dir + "/not_the_servos.yaml"), std::string::npos) << out;
+  EXPECT_EQ(out.find("desired hand frame from"), std::string::npos) << out;
+  out = run_viewer(dir + "/missing.yaml");
+  EXPECT_NE(out.find("no " + dir + "/missing.yaml: no desired hand frame drawn"), std::string::npos) << out;
 }
 
 // ---------------------------------------------------------------- sinks
@@ -572,7 +571,7 @@ TEST(ViewerProcess, SynthesisedMessagesBadOnesIgnoredMaxFramesAndExitCodes) {
     const uint8_t junk[5] = {1, 2, 3, 4, 5};
     node.publish_raw("HAND_POSE", junk, sizeof junk);  // does not decode
     node.publish("OBJECT_POSE", make_pose(u, kCMo));
-    std::this_thread::sleep_for(100ms);
+    std::this_thread::sleep_for(100ms);  // paced on purpose, as a camera sends: --max-frames 3 ends it mid-stream
   }
   ASSERT_EQ(v.wait(10s), 0) << v.output();
   EXPECT_EQ(count_pngs(dir), 3) << v.output();
@@ -622,16 +621,27 @@ TEST(ViewerProcess, OverlaysOnALogRecordedFromTheSimulatorAndTrackers) {
   const std::string out = dir + "/frames";
   {
     const std::string url2 = private_lcm_url();
-    std::ofstream(dir + "/grasp_offset.yaml") << "oMh: {t: [0, 0, 0.09], thetau: [3.14159265, 0, 0]}\n";
+    servo::GraspOffset taught;  // the servo's file: oMh* is what the viewer draws
+    taught.oMh_star = vpHomogeneousMatrix(vpTranslationVector(0, 0, 0.09), vpThetaUVector(3.14159265, 0, 0));
+    taught.cMdBox = vpHomogeneousMatrix(vpTranslationVector(0, 0.05, 0.35), vpThetaUVector(3.14159265, 0, 0));
+    servo::save_grasp_offset(taught, dir + "/grasp_offset.yaml");
     Subprocess v({binary_path("vsgrasp-viewer"), "--lcm-url", url2, "--headless", "--out", out, "--video", dir + "/run.avi",
                   "--grasp-offset", dir + "/grasp_offset.yaml"});
     ASSERT_TRUE(v.wait_for_output("LCM ", 10s)) << v.output();
     Subprocess player({"/usr/bin/lcm-logplayer", "--lcm-url=" + url2, log});
     EXPECT_EQ(player.wait(30s), 0) << player.output();
-    std::this_thread::sleep_for(1000ms);
-    v.signal(SIGINT);  // finishes the files, exits 0
+    // Until the last image's frame is written: it is never superseded, so it
+    // comes out once its poses are in or after --wait (0.5 s by default).
+    const std::string last_png = out + "/frame_" + std::to_string(images.rbegin()->first) + ".png";
+    const auto deadline = std::chrono::steady_clock::now() + 15s;
+    std::string line;
+    while (!std::filesystem::exists(last_png) && std::chrono::steady_clock::now() < deadline)
+      v.read_line(line, 20ms);  // keeps its output drained
+    EXPECT_TRUE(std::filesystem::exists(last_png)) << last_png << " not written in 15 s\n" << v.output();
+    v.signal(SIGINT);  // finishes the frame in hand and the files, exits 0
     ASSERT_EQ(v.wait(10s), 0) << v.output();
     std::printf("%s", v.output().c_str());
+    EXPECT_NE(v.output().find("desired hand frame from"), std::string::npos) << v.output();
   }
   // 3. Every PNG is its own image with its own poses drawn, and nothing elsewhere.
   const Projector cam(info);

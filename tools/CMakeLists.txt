@@ -1,5 +1,7 @@
 add_subdirectory(make_box_model)
 add_subdirectory(learn_box)
+add_subdirectory(netns_pair)
+add_subdirectory(plate_renderer)
 add_subdirectory(bench)
 add_subdirectory(viewer)
 add_subdirectory(procman)

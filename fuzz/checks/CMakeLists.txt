@@ -14,6 +14,7 @@ add_library(vsgrasp_fuzz_checks STATIC
   check_grasp_offset.cpp
   check_calibration.cpp
   check_lcm_decode.cpp)
-target_include_directories(vsgrasp_fuzz_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(vsgrasp_fuzz_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vsgrasp_fuzz_checks PUBLIC
-  vsgrasp_checked_decode vsgrasp_lcmtypes bot_procman_lcmtypes vsgrasp_procman vsgrasp_robot_model vsgrasp_object_tracker vsgrasp_servo vsgrasp_common)
+  vsgrasp_checked_decode vsgrasp_lcmtypes bot_procman_lcmtypes vsgrasp_procman vsgrasp_robot_model vsgrasp_object_tracker vsgrasp_grasp_offset vsgrasp_servo vsgrasp_files
+  vsgrasp_vision)

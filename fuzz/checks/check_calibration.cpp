@@ -1,10 +1,10 @@
-// A camera calibration: common/calibration_file's load_calibration as
+// A camera calibration: vsgrasp_vision's load_calibration (vsgrasp/vision/calibration_file.hpp) as
 // vsgrasp-camera --camera and the offline trackers call it (OpenCV YAML/XML
 // or ViSP's camera XML). The first byte chooses the file's extension.
 // Documented error: CameraModelError.
 #include "contract.hpp"
-#include "vsgrasp/common/calibration_file.hpp"
-#include "vsgrasp/common/camera_model.hpp"
+#include "vsgrasp/vision/calibration_file.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
 
 namespace vsgrasp::fuzz {
 

@@ -1,10 +1,10 @@
-// A ViSP .cao CAD model: common/cao_file's reader as the object tracker's
+// A ViSP .cao CAD model: vsgrasp_files' cao_file reader as the object tracker's
 // model check (attributes refused) and the viewer (attributes skipped) call
 // it; the first byte chooses which. Documented error: CaoFileError.
 #include <cmath>
 
 #include "contract.hpp"
-#include "vsgrasp/common/cao_file.hpp"
+#include "vsgrasp/files/cao_file.hpp"
 
 namespace vsgrasp::fuzz {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "contract.hpp"
-#include "vsgrasp/common/config.hpp"
-#include "vsgrasp/servo/grasp_offset.hpp"
+#include "vsgrasp/files/config.hpp"
+#include "vsgrasp/grasp_offset/grasp_offset.hpp"
 
 namespace vsgrasp::fuzz {
 

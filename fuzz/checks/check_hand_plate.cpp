@@ -1,11 +1,11 @@
-// The hand's marker plate (models/hand_plate.yaml): common/hand_plate_layout's
+// The hand's marker plate (models/hand_plate.yaml): vsgrasp_files' hand_plate_layout
 // loader as the hand tracker and the simulator call it. Documented error:
 // ConfigError.
 #include <cmath>
 
 #include "contract.hpp"
-#include "vsgrasp/common/config.hpp"
-#include "vsgrasp/common/hand_plate_layout.hpp"
+#include "vsgrasp/files/config.hpp"
+#include "vsgrasp/files/hand_plate_layout.hpp"
 
 namespace vsgrasp::fuzz {
 

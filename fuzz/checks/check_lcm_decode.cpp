@@ -1,5 +1,5 @@
 // Every LCM type's receive path as the processes use it: LcmNode hands each
-// buffer to decode_checked<Msg> (common/checked_decode.hpp). Byte 0 picks the
+// buffer to decode_checked<Msg> (vsgrasp/checked_decode/checked_decode.hpp). Byte 0 picks the
 // type (lcm_types.hpp), the rest is the buffer. The contract: decode_checked
 // never throws; on Ok the message re-encodes to exactly the buffer; on any
 // refusal the output message is left as it was; a buffer over the type's cap
@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "contract.hpp"
-#include "lcm_types.hpp"
-#include "vsgrasp/common/checked_decode.hpp"
+#include "vsgrasp/checked_decode/checked_decode.hpp"
+#include "vsgrasp/fuzz_checks/lcm_types.hpp"
 
 namespace vsgrasp::fuzz {
 

@@ -1,7 +1,7 @@
 // The servo's settings (processes/servo/servo.yaml): load_servo_config as
 // vsgrasp-servo --config calls it. Documented error: ConfigError.
 #include "contract.hpp"
-#include "vsgrasp/common/config.hpp"
+#include "vsgrasp/files/config.hpp"
 #include "vsgrasp/servo/servo_config.hpp"
 
 namespace vsgrasp::fuzz {

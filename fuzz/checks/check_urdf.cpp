@@ -1,4 +1,4 @@
-// The robot's URDF: sim/robot_model's RobotModel (urdfdom parses, the model
+// The robot's URDF: common/robot_model's RobotModel (urdfdom parses, the model
 // builder keeps what it can use), then every chain from the root link, as the
 // servo's nominal model and the simulator ask for them. Documented error:
 // RobotModelError.

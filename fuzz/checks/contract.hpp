@@ -7,7 +7,7 @@
 #include <string>
 #include <typeinfo>
 
-#include "input_checks.hpp"
+#include "vsgrasp/fuzz_checks/input_checks.hpp"
 
 namespace vsgrasp::fuzz {
 

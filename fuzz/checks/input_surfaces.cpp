@@ -1,4 +1,4 @@
-#include "input_checks.hpp"
+#include "vsgrasp/fuzz_checks/input_checks.hpp"
 
 namespace vsgrasp::fuzz {
 

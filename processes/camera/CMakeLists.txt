@@ -1,5 +1,5 @@
 add_library(vsgrasp_camera src/frame_source.cpp src/offline_frames.cpp)
 target_include_directories(vsgrasp_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vsgrasp_camera PUBLIC vsgrasp_common ${OpenCV_LIBS})
+target_link_libraries(vsgrasp_camera PUBLIC ${OpenCV_LIBS} PRIVATE vsgrasp_base)
 add_executable(vsgrasp-camera src/main.cpp)
-target_link_libraries(vsgrasp-camera PRIVATE vsgrasp_camera)
+target_link_libraries(vsgrasp-camera PRIVATE vsgrasp_camera vsgrasp_lcm vsgrasp_vision)

@@ -1,7 +1,10 @@
-# vsgrasp-sim: the simulator library (no LCM inside) and its LCM process.
-add_library(vsgrasp_sim_app src/command_gate.cpp src/joint_sensor.cpp src/grasp_monitor.cpp src/simulator.cpp)
+# vsgrasp-sim: the simulator library (physics + the camera's view of the lab,
+# no LCM inside) and its LCM process.
+add_library(vsgrasp_sim_app src/command_gate.cpp src/joint_sensor.cpp src/grasp_monitor.cpp src/scene_renderer.cpp
+  src/simulator.cpp)
 target_include_directories(vsgrasp_sim_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vsgrasp_sim_app PUBLIC vsgrasp_sim_render vsgrasp_sim_physics vsgrasp_common)
+target_link_libraries(vsgrasp_sim_app PUBLIC vsgrasp_sim_render vsgrasp_sim_physics vsgrasp_robot_model vsgrasp_files
+  vsgrasp_lcmtypes opencv_core PRIVATE vsgrasp_vision opencv_imgcodecs)
 add_executable(vsgrasp-sim src/main.cpp)
-target_link_libraries(vsgrasp-sim PRIVATE vsgrasp_sim_app)
+target_link_libraries(vsgrasp-sim PRIVATE vsgrasp_sim_app vsgrasp_lcm vsgrasp_vision vsgrasp_files opencv_highgui)
 target_compile_definitions(vsgrasp-sim PRIVATE VSGRASP_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")

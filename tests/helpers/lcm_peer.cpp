@@ -5,10 +5,10 @@
 #include <set>
 #include <thread>
 
-#include "vsgrasp/common/cli.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/joint_state_t.hpp"
+#include "vsgrasp/lcm/cli.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 
 using namespace vsgrasp;
 

@@ -8,9 +8,15 @@
 
 namespace vsgrasp::test {
 
-// A multicast URL on a port no other test of this run uses (ttl=0: the
-// traffic never leaves the host), so that tests can run in parallel.
+// A multicast URL (ttl=0: the traffic never leaves the host) on a port that no
+// other process of this machine has claimed and no socket holds, claimed for
+// the life of this process, so that tests can run in parallel (ctest -j). The
+// scheme is described in test_support.cpp.
 std::string private_lcm_url();
+// The port alone: claimed the same way, as long as this process lives.
+int claim_test_port();
+// The same within ports first..last (the scheme's own test).
+int claim_test_port(int first, int last);
 
 // Path of a built binary (build/bin/NAME) and of the source tree.
 std::string binary_path(const std::string& name);

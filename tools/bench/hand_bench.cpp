@@ -16,11 +16,11 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "vsgrasp/common/camera_model.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
-#include "vsgrasp/sim/look_at.hpp"
-#include "vsgrasp/sim/simulator.hpp"
+#include "vsgrasp/sim_app/simulator.hpp"
+#include "vsgrasp/sim_render/look_at.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 using namespace vsgrasp;
 using clk = std::chrono::steady_clock;

@@ -23,14 +23,17 @@
 #include <map>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <sstream>
 #include <thread>
 
-#include "plate_renderer.hpp"
-#include "vsgrasp/common/calibration_file.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/plate_renderer/plate_renderer.hpp"
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
+#include "vsgrasp/hand_tracker/roundel_detector.hpp"
+#include "vsgrasp/hand_tracker/roundel_plate_detector.hpp"
+#include "vsgrasp/vision/calibration_file.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 using namespace vsgrasp;
 
@@ -50,6 +53,8 @@ struct Frame {
   double distance = 0, tilt_deg = 0;
   int sequence = -1, index = 0;
   Outcome before, after;
+  int passes = 0;        // the detector's passes over the frame (after)
+  std::string found_by;  // what found the plate's roundels (after)
 };
 
 std::string reason_class(const std::string& r) {
@@ -172,6 +177,10 @@ int main(int argc, char** argv) {
   app.add_option("--report-md", report_md, "write the Markdown fragment for docs/reliability.md");
   app.add_option("--json", json_out, "also write the JSON to this file");
   app.add_option("--dump-wrong", dump, "write the frames published wrong (after) to this folder");
+  std::string dump_missed;
+  app.add_option("--dump-missed", dump_missed,
+                 "write the working-range single frames the tracker (after) lost to this folder, with missed.csv: "
+                 "appearance, reason, and per roundel its true centre and ellipse and whether a candidate was found there");
   bool verbose = false;
   app.add_flag("--verbose", verbose, "list the working-range frames lost and the wrong ones (stderr)");
   hand::HandTrackerParams tune;
@@ -201,6 +210,7 @@ int main(int argc, char** argv) {
   std::vector<Frame> single(static_cast<std::size_t>(std::max(0, singles)));
   std::vector<Frame> seq(static_cast<std::size_t>(std::max(0, sequences * seq_frames)));
   std::mutex dump_mutex;
+  std::vector<std::pair<int, std::string>> missed_lines;
   const auto t_start = std::chrono::steady_clock::now();
 
   auto run_frame = [&](Frame& f, const vpHomogeneousMatrix& cMm, const bench::PlateAppearance& a, hand::HandTracker& tb,
@@ -210,7 +220,13 @@ int main(int argc, char** argv) {
     f.working = truth.all_visible();
     const vpHomogeneousMatrix cMh = cMm * mMh;
     f.before = judge(tb.process(img, f.index), cMh);
-    f.after = judge(ta.process(img, f.index), cMh);
+    const tracked_pose_t after_msg = ta.process(img, f.index);
+    f.after = judge(after_msg, cMh);
+    if (const auto* rd = dynamic_cast<const hand::RoundelPlateDetector*>(&ta.detector())) {
+      f.passes = rd->passes();
+      f.found_by = rd->found_by();
+    }
+    const std::vector<marker_detection_t>& last_markers = after_msg.markers;
     if (verbose && ((f.working && !f.after.tracking) || wrong(f.after) || wrong(f.before))) {
       std::lock_guard<std::mutex> lock(dump_mutex);
       std::fprintf(stderr, "s%d f%d d=%.3f tilt=%.1f working=%d gain=%.2f noise=%.1f blur=%.1f/%.1f clutter=%d | before %s %.1f mm %.1f deg | after %s %.1f mm %.1f deg\n",
@@ -223,6 +239,67 @@ int main(int argc, char** argv) {
     if (!dump.empty() && wrong(f.after)) {
       std::lock_guard<std::mutex> lock(dump_mutex);
       cv::imwrite(dump + "/wrong_s" + std::to_string(f.sequence) + "_f" + std::to_string(f.index) + ".png", img);
+    }
+    if (!dump_missed.empty() && f.sequence < 0 && f.working && !f.after.tracking) {
+      // One line per missed frame: which roundels had a candidate within a
+      // third of their size of the true centre, and what they look like.
+      const auto ellipses = renderer.roundel_ellipses(cMm);
+      std::ostringstream line;
+      char buf[512];
+      std::snprintf(buf, sizeof buf, "%d,%.3f,%.1f,%.2f,%.1f,%.2f,%.1f,%.2f,%d,%.0f,%.0f,%.0f,%.0f,%d,\"%s\"", f.index, f.distance,
+                    f.tilt_deg, a.gain, a.offset, a.noise_sigma, a.motion_px, a.defocus_sigma, a.clutter, a.background,
+                    a.plate_white, a.ring_black, a.hand, static_cast<int>(last_markers.size()), f.after.raw.c_str());
+      line << buf;
+      for (std::size_t i = 0; i < truth.centres.size(); ++i) {
+        bool found = false;
+        for (const auto& m : last_markers)
+          found = found || std::hypot(m.u - truth.centres[i].x, m.v - truth.centres[i].y) < std::max(1.5, ellipses[i].semi_minor / 3);
+        std::snprintf(buf, sizeof buf, ",%.1f,%.1f,%.2f,%.2f,%d", truth.centres[i].x, truth.centres[i].y, ellipses[i].semi_major,
+                      ellipses[i].semi_minor, found ? 1 : 0);
+        line << buf;
+      }
+      line << ",\"";
+      for (const auto& m : last_markers) {
+        std::snprintf(buf, sizeof buf, "%.1f %.1f %.1f %.1f %.2f;", m.u, m.v, m.semi_major, m.semi_minor, m.score);
+        line << buf;
+      }
+      line << "\"";
+      // At which global thresholds the detector's tests accept each roundel
+      // (a frame missed at every threshold needs more than a threshold
+      // search), and what they make of it at the middle of its grey levels.
+      std::vector<std::string> at(truth.centres.size());
+      hand::RoundelParams rp;
+      rp.inner_to_outer = layout.inner_diameter / layout.outer_diameter;
+      hand::RoundelDetector det(rp);
+      const double white = std::clamp(a.plate_white * a.gain + a.offset, 0.0, 255.0),
+                   black = std::clamp(a.ring_black * a.gain + a.offset, 0.0, 255.0);
+      for (std::size_t i = 0; i < truth.centres.size(); ++i) {
+        for (int t = 8; t <= 248; t += 8)
+          if (det.explain(img, t, truth.centres[i], ellipses[i].semi_major).rfind("roundel", 0) == 0) at[i] += std::to_string(t) + " ";
+        at[i] += "| mid " + std::to_string(static_cast<int>((white + black) / 2)) + ": " +
+                 det.explain(img, static_cast<int>((white + black) / 2), truth.centres[i], ellipses[i].semi_major);
+      }
+      for (const auto& s : at) line << ",\"" << s << "\"";
+      std::lock_guard<std::mutex> lock(dump_mutex);
+      cv::imwrite(dump_missed + "/missed_f" + std::to_string(f.index) + ".png", img);
+      {
+        // The plate's neighbourhood enlarged (nearest neighbour, so pixels stay pixels) to look at.
+        double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9, r = 0;
+        for (std::size_t i = 0; i < truth.centres.size(); ++i) {
+          u0 = std::min(u0, truth.centres[i].x), u1 = std::max(u1, truth.centres[i].x);
+          v0 = std::min(v0, truth.centres[i].y), v1 = std::max(v1, truth.centres[i].y);
+          r = std::max(r, ellipses[i].semi_major);
+        }
+        const cv::Rect box = cv::Rect(static_cast<int>(u0 - 2 * r), static_cast<int>(v0 - 2 * r), static_cast<int>(u1 - u0 + 4 * r),
+                                      static_cast<int>(v1 - v0 + 4 * r)) & cv::Rect(0, 0, img.cols, img.rows);
+        if (box.area() > 0) {
+          const int k = std::max(1, 480 / std::max(box.width, box.height));
+          cv::Mat crop;
+          cv::resize(img(box), crop, cv::Size(), k, k, cv::INTER_NEAREST);
+          cv::imwrite(dump_missed + "/crop_f" + std::to_string(f.index) + ".png", crop);
+        }
+      }
+      missed_lines.emplace_back(f.index, line.str());
     }
   };
 
@@ -294,7 +371,30 @@ int main(int argc, char** argv) {
   for (int j = 0; j < jobs; ++j) pool.emplace_back(sequence_worker, j);
   for (auto& th : pool) th.join();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (!dump_missed.empty()) {
+    std::sort(missed_lines.begin(), missed_lines.end());
+    std::ofstream csv(dump_missed + "/missed.csv");
+    csv << "frame,distance_m,tilt_deg,gain,offset,noise,motion_px,defocus_px,clutter,background,plate_white,ring_black,hand,candidates,reason";
+    for (int i = 0; i < 4; ++i)
+      csv << ",u" << i << ",v" << i << ",a" << i << ",b" << i << ",found" << i;
+    csv << ",candidates,thresholds0,thresholds1,thresholds2,thresholds3\n";
+    for (const auto& l : missed_lines) csv << l.second << "\n";
+  }
 
+  if (verbose) {
+    // How the detector found the plate, in the working range and outside it.
+    for (const auto* set : {&single, &seq}) {
+      std::map<std::string, std::vector<int>> by;
+      for (const Frame& f : *set)
+        by[std::string(f.working ? "working " : "outside ") + (f.after.tracking ? "tracking " : "lost ") +
+           (f.found_by.empty() ? "-" : f.found_by)].push_back(f.passes);
+      for (auto& [k, v] : by) {
+        std::sort(v.begin(), v.end());
+        std::fprintf(stderr, "%s %s: %zu frames, passes median %d, max %d\n", set == &single ? "single" : "sequence", k.c_str(), v.size(),
+                     v[v.size() / 2], v.back());
+      }
+    }
+  }
   const Summary sb = summarise(single, false), sa = summarise(single, true), qb = summarise(seq, false), qa = summarise(seq, true);
   std::ostringstream js;
   js << "{\n  \"benchmark\": \"vsgrasp-hand-robustness\",\n  \"command\": \"" << cmdline << "\",\n"

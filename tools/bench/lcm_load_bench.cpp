@@ -44,13 +44,13 @@
 #include <sstream>
 #include <thread>
 
-#include "netns_pair.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/image_convert.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/base/clock.hpp"
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/image_t.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/netns_pair/netns_pair.hpp"
+#include "vsgrasp/vision/image_convert.hpp"
 
 using namespace vsgrasp;
 using clk = std::chrono::steady_clock;

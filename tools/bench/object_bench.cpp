@@ -17,12 +17,13 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "vsgrasp/common/camera_model.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/object_tracker/keypoint_file.hpp"
 #include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
 #include "vsgrasp/object_tracker/object_tracker.hpp"
-#include "vsgrasp/sim/look_at.hpp"
-#include "vsgrasp/sim/simulator.hpp"
+#include "vsgrasp/sim_app/simulator.hpp"
+#include "vsgrasp/sim_render/look_at.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 using namespace vsgrasp;
 using clk = std::chrono::steady_clock;
@@ -46,6 +47,8 @@ int main(int argc, char** argv) {
   std::string models = VSGRASP_MODELS_DIR;
   int trajectories = 3, frames = 120;
   app.add_option("--models", models)->capture_default_str();
+  std::string keypoints = object::box_keypoints_path();
+  app.add_option("--keypoints", keypoints, "keypoint learning data (vsgrasp-learn-box)")->capture_default_str();
   app.add_option("--trajectories", trajectories)->capture_default_str();
   app.add_option("--frames", frames, "frames per trajectory")->capture_default_str();
   bool verbose = false;
@@ -100,7 +103,7 @@ int main(int argc, char** argv) {
   }
 
   auto kp = std::make_shared<object::KeypointInitialiser>();
-  kp->load(models + "/box_keypoints.bin");
+  kp->load(keypoints);
   std::printf("{\n  \"benchmark\": \"vsgrasp-object-tracker\",\n  \"trajectories\": %d,\n  \"frames_per_trajectory\": %d,\n"
               "  \"distance_m\": [0.3, 1.5],\n  \"threads\": 1,\n  \"modes\": {\n", trajectories, frames);
   const std::vector<std::string> modes = {"edge", "klt", "edge+klt"};

@@ -11,11 +11,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "vsgrasp/common/cli.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/fault_campaign/fault_report.hpp"
 #include "vsgrasp/fault_campaign/fault_trial.hpp"
+#include "vsgrasp/lcm/cli.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::fault_campaign;

@@ -1,2 +1,2 @@
 add_executable(vsgrasp-grasp main.cpp)
-target_link_libraries(vsgrasp-grasp PRIVATE vsgrasp_sim_physics vsgrasp_common CLI11::CLI11)
+target_link_libraries(vsgrasp-grasp PRIVATE vsgrasp_sim_scenario vsgrasp_lcm CLI11::CLI11)

@@ -18,14 +18,14 @@
 #include <cstdio>
 #include <map>
 
-#include "vsgrasp/common/cli.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
+#include "vsgrasp/lcm/cli.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/servo_control_t.hpp"
 #include "vsgrasp/servo_status_t.hpp"
-#include "vsgrasp/sim/scenario.hpp"
 #include "vsgrasp/sim_control_t.hpp"
+#include "vsgrasp/sim_scenario/scenario.hpp"
 #include "vsgrasp/sim_status_t.hpp"
 
 using namespace vsgrasp;

@@ -12,4 +12,4 @@ add_library(vsgrasp_lcm_relay
 target_include_directories(vsgrasp_lcm_relay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 add_executable(vsgrasp-lcm-relay src/main.cpp)
-target_link_libraries(vsgrasp-lcm-relay PRIVATE vsgrasp_lcm_relay vsgrasp_common CLI11::CLI11)
+target_link_libraries(vsgrasp-lcm-relay PRIVATE vsgrasp_lcm_relay vsgrasp_lcm CLI11::CLI11)

@@ -24,7 +24,7 @@ add_library(vsgrasp_procman
   src/status_table.cpp
   src/event_loop.cpp)
 target_include_directories(vsgrasp_procman PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vsgrasp_procman PUBLIC bot_procman_lcmtypes vsgrasp_common PRIVATE util)
+target_link_libraries(vsgrasp_procman PUBLIC bot_procman_lcmtypes vsgrasp_lcm PRIVATE vsgrasp_base util)
 
 add_executable(vsgrasp-procman src/main.cpp)
 target_link_libraries(vsgrasp-procman PRIVATE vsgrasp_procman CLI11::CLI11)

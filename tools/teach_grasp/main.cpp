@@ -13,17 +13,17 @@
 #include <filesystem>
 #include <thread>
 
-#include "vsgrasp/common/cli.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
+#include "vsgrasp/grasp_offset/grasp_offset.hpp"
+#include "vsgrasp/lcm/cli.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/robot_model/inverse_kinematics.hpp"
-#include "vsgrasp/servo/grasp_offset.hpp"
 #include "vsgrasp/servo/nominal_kinematics.hpp"
 #include "vsgrasp/servo_control_t.hpp"
 #include "vsgrasp/servo_status_t.hpp"
-#include "vsgrasp/sim/scenario.hpp"
 #include "vsgrasp/sim_control_t.hpp"
+#include "vsgrasp/sim_scenario/scenario.hpp"
 #include "vsgrasp/tracked_pose_t.hpp"
 
 using namespace vsgrasp;

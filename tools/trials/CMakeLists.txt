@@ -19,7 +19,8 @@ add_library(vsgrasp_trials
   src/csv_reader.cpp
   src/network_fault_campaign.cpp)
 target_include_directories(vsgrasp_trials PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vsgrasp_trials PUBLIC vsgrasp_common vsgrasp_sim_physics vsgrasp_lcm_relay CLI11::CLI11)
+target_link_libraries(vsgrasp_trials PUBLIC vsgrasp_lcm vsgrasp_lcm_relay vsgrasp_lcmtypes CLI11::CLI11
+  PRIVATE vsgrasp_sim_scenario vsgrasp_base)
 
 add_executable(vsgrasp-trials src/main.cpp)
 target_link_libraries(vsgrasp-trials PRIVATE vsgrasp_trials)

@@ -7,15 +7,15 @@
 #include <opencv2/imgproc.hpp>
 #include <thread>
 
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/camera/frame_source.hpp"
 #include "vsgrasp/camera_status_t.hpp"
-#include "vsgrasp/common/calibration_file.hpp"
-#include "vsgrasp/common/camera_model.hpp"
-#include "vsgrasp/common/cli.hpp"
-#include "vsgrasp/common/image_convert.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/lcm/cli.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/vision/calibration_file.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/image_convert.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::camera;

@@ -3,8 +3,8 @@
 #include <iostream>
 #include <opencv2/imgproc.hpp>
 
+#include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/camera/frame_source.hpp"
-#include "vsgrasp/common/shutdown.hpp"
 
 namespace vsgrasp::camera {
 

@@ -6,74 +6,20 @@
 #include <cstdio>
 #include <numeric>
 
-#include "vsgrasp/common/camera_model.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/image_convert.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/base/clock.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/image_convert.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 namespace vsgrasp::hand {
 
-namespace {
-
-// RMS residual of the best affine map from the layout to the image points,
-// relative to the points' spread: small for the right ordering.
-double affine_residual(const std::vector<Eigen::Vector3d>& object, const std::vector<cv::Point2d>& img) {
-  const int n = static_cast<int>(img.size());
-  Eigen::MatrixXd A(2 * n, 6);
-  Eigen::VectorXd b(2 * n);
-  A.setZero();
-  for (int i = 0; i < n; ++i) {
-    const auto& o = object[static_cast<std::size_t>(i)];
-    A.row(2 * i) << o.x(), o.y(), 1, 0, 0, 0;
-    A.row(2 * i + 1) << 0, 0, 0, o.x(), o.y(), 1;
-    b[2 * i] = img[static_cast<std::size_t>(i)].x;
-    b[2 * i + 1] = img[static_cast<std::size_t>(i)].y;
-  }
-  const Eigen::VectorXd x = A.colPivHouseholderQr().solve(b);
-  // Reject reflections: the plate is seen from its front.
-  if (x[0] * x[4] - x[1] * x[3] > 0) return std::numeric_limits<double>::infinity();
-  cv::Point2d c(0, 0);
-  for (const auto& p : img) c += p * (1.0 / n);
-  double spread = 0;
-  for (const auto& p : img) spread += (p - c).dot(p - c);
-  return std::sqrt((A * x - b).squaredNorm() / n) / std::sqrt(spread / n + 1e-12);
-}
-
-// The next m-subset of 0..n-1 in lexicographic order; false after the last.
-bool next_subset(std::vector<int>& pick, std::size_t n) {
-  const std::size_t m = pick.size();
-  int i = static_cast<int>(m) - 1;
-  while (i >= 0 && pick[static_cast<std::size_t>(i)] == static_cast<int>(n - m) + i) --i;
-  if (i < 0) return false;
-  ++pick[static_cast<std::size_t>(i)];
-  for (std::size_t j = static_cast<std::size_t>(i) + 1; j < m; ++j) pick[j] = pick[j - 1] + 1;
-  return true;
-}
-
-// Whether candidates could be the plate's roundels at all: alike in size (the
-// same circles, a few centimetres apart) and no farther apart than the
-// layout allows for that size. Only ellipse sizes are known here (px).
-bool plausible_group(const PlateObservation& obs, const std::vector<int>& pick) {
-  double amin = 1e9, amax = 0;
-  for (int i : pick) {
-    const double a = obs.markers[static_cast<std::size_t>(i)].semi_major;
-    amin = std::min(amin, a);
-    amax = std::max(amax, a);
-  }
-  if (amax > 1.6 * amin + 2.0) return false;
-  for (std::size_t i = 0; i < pick.size(); ++i)
-    for (std::size_t j = i + 1; j < pick.size(); ++j)
-      if (cv::norm(obs.markers[static_cast<std::size_t>(pick[i])].centre - obs.markers[static_cast<std::size_t>(pick[j])].centre) >
-          9.0 * amax + 4.0)
-        return false;
-  return true;
-}
-
-}  // namespace
 
 HandTracker::HandTracker(const HandPlateLayout& layout, const HandTrackerParams& params)
-    : layout_(layout), params_(params), detector_(make_plate_detector(params.detector, layout)) {
-  object_ = detector_->object_points();
+    : layout_(layout),
+      params_(params),
+      detector_(make_plate_detector(params.detector, layout)),
+      object_(detector_->object_points()),
+      fit_(object_) {
   mMh_ = to_vp(to_pose(layout_.mMh));
 }
 
@@ -243,34 +189,14 @@ bool HandTracker::identify_full(const PlateObservation& obs, std::vector<cv::Poi
     double residual;
     std::vector<cv::Point2d> points;
   };
+  // Every m-subset of the best candidates, in angular order around their
+  // centroid, every rotation and both directions, by the affine residual.
   std::vector<Option> options;
-  // Every m-subset of the best candidates...
-  std::vector<int> pick(m);
-  std::iota(pick.begin(), pick.end(), 0);
-  while (true) {
+  for (const auto& o : fit_.orderings(obs.markers, n, params_.resolve_ambiguity)) {
     std::vector<cv::Point2d> pts;
-    for (int i : pick) pts.push_back(obs.markers[static_cast<std::size_t>(i)].centre);
-    if (params_.resolve_ambiguity && !plausible_group(obs, pick)) {
-      if (!next_subset(pick, n)) break;
-      continue;
-    }
-    // ...in angular order around their centroid, every rotation and both directions.
-    cv::Point2d c(0, 0);
-    for (const auto& p : pts) c += p * (1.0 / m);
-    std::sort(pts.begin(), pts.end(), [&](const cv::Point2d& a, const cv::Point2d& b) {
-      return std::atan2(a.y - c.y, a.x - c.x) < std::atan2(b.y - c.y, b.x - c.x);
-    });
-    for (int dir = 0; dir < 2; ++dir) {
-      for (std::size_t rot = 0; rot < m; ++rot) {
-        std::vector<cv::Point2d> o(m);
-        for (std::size_t i = 0; i < m; ++i) o[i] = pts[dir ? (rot + m - i) % m : (rot + i) % m];
-        const double r = affine_residual(object_, o);
-        if (std::isfinite(r)) options.push_back({r, o});
-      }
-    }
-    if (!next_subset(pick, n)) break;
+    for (int i : o.index) pts.push_back(obs.markers[static_cast<std::size_t>(i)].centre);
+    options.push_back({o.residual, pts});
   }
-  std::sort(options.begin(), options.end(), [](const Option& a, const Option& b) { return a.residual < b.residual; });
   const std::size_t tried = std::min<std::size_t>(options.size(), 6);
   if (!params_.resolve_ambiguity) {
     // The tracker before issue 11: the smallest residual, no margin.

@@ -6,17 +6,17 @@
 #include <iomanip>
 #include <opencv2/imgproc.hpp>
 
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/camera/offline_frames.hpp"
-#include "vsgrasp/common/calibration_file.hpp"
-#include "vsgrasp/common/camera_model.hpp"
-#include "vsgrasp/common/cli.hpp"
-#include "vsgrasp/common/config.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/newest_image_loop.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/files/config.hpp"
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
+#include "vsgrasp/image_loop/newest_image_loop.hpp"
+#include "vsgrasp/lcm/cli.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/vision/calibration_file.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::hand;

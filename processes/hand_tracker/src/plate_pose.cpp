@@ -8,7 +8,7 @@
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/vision/vpPose.h>
 
-#include "vsgrasp/common/camera_model.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
 
 namespace vsgrasp::hand {
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace vsgrasp::hand {
 
@@ -75,20 +76,21 @@ RoundelDetector::Segment RoundelDetector::fill(int start, bool want_black, uint3
   return s;
 }
 
-bool RoundelDetector::test_candidate(int idx, Roundel* out) {
+RoundelDetector::Verdict RoundelDetector::test_candidate(int idx, Roundel* out) {
   const cv::Rect image(0, 0, width_, height_);
   const long max_ring = static_cast<long>(params_.max_ring_fraction * width_ * height_);
   const Segment ring = fill(idx, true, next_id_++, max_ring, image);
-  if (ring.clipped || ring.n < params_.min_ring_pixels) return false;
+  if (ring.clipped) return Verdict::clipped;
+  if (ring.n < params_.min_ring_pixels) return Verdict::small;
   const double cx = ring.sx / ring.n, cy = ring.sy / ring.n;
   const int ci = static_cast<int>(std::lround(cy)) * width_ + static_cast<int>(std::lround(cx));
-  if (mark_[static_cast<std::size_t>(ci)] >= frame_base_) return false;  // centre already taken (part of the ring?)
+  if (mark_[static_cast<std::size_t>(ci)] >= frame_base_) return Verdict::filled;  // centre already taken (part of the ring?)
   ++stats_.pixels_tested;
-  if (black(ci)) return false;  // a filled blob, not a ring
+  if (black(ci)) return Verdict::filled;  // a filled blob, not a ring
   // The disc must stay inside the ring's bounding box.
   const cv::Rect box(ring.x0, ring.y0, ring.x1 - ring.x0 + 1, ring.y1 - ring.y0 + 1);
   const Segment disc = fill(ci, false, next_id_++, ring.n * 4, box);
-  if (disc.clipped || disc.n < 2) return false;
+  if (disc.clipped || disc.n < 2) return Verdict::open_disc;
 
   // Concentricity.
   const double dx = disc.sx / disc.n, dy = disc.sy / disc.n;
@@ -100,20 +102,20 @@ bool RoundelDetector::test_candidate(int idx, Roundel* out) {
   const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
   const double disc_root = std::sqrt(std::max(0.0, tr * tr / 4 - det));
   const double l1 = tr / 2 + disc_root, l2 = tr / 2 - disc_root;
-  if (l2 <= 0) return false;
+  if (l2 <= 0) return Verdict::round;
   // A uniform ellipse with semi-axes a, b has covariance eigenvalues a^2/4, b^2/4.
   const double a = 2 * std::sqrt(l1), b = 2 * std::sqrt(l2);
   const double centre_tol = 1.0 + params_.concentricity * b;
-  if (std::hypot(dx - cx, dy - cy) > centre_tol) return false;
+  if (std::hypot(dx - cx, dy - cy) > centre_tol) return Verdict::concentric;
   // Roundness: the pixels fill the fitted ellipse.
   const double area = M_PI * a * b;
   const double rho2 = params_.inner_to_outer * params_.inner_to_outer;
   const double fill_err = std::abs(n / area - 1.0);
-  if (fill_err > params_.roundness_tolerance) return false;
+  if (fill_err > params_.roundness_tolerance) return Verdict::round;
   // Disc-to-ring ratio of the layout (thresholding blurs it: generous).
   const double expected = rho2 / (1 - rho2), measured = static_cast<double>(disc.n) / ring.n;
   const double ratio = measured / expected, ratio_err = std::abs(std::log(ratio));
-  if (ratio < params_.ratio_min || ratio > params_.ratio_max) return false;
+  if (ratio < params_.ratio_min || ratio > params_.ratio_max) return Verdict::ratio;
 
   // Sub-pixel centre: the centroid of the ring's darkness, each pixel of a
   // band around the fitted ellipse weighted by how black it is between the
@@ -150,7 +152,7 @@ bool RoundelDetector::test_candidate(int idx, Roundel* out) {
   out->black = black_level;
   out->white = white_level;
   out->score = std::max(0.0, 1.0 - fill_err - 0.3 * ratio_err);
-  return true;
+  return Verdict::roundel;
 }
 
 void RoundelDetector::scan(const cv::Rect& area, std::size_t wanted, std::vector<Roundel>& found) {
@@ -162,7 +164,7 @@ void RoundelDetector::scan(const cv::Rect& area, std::size_t wanted, std::vector
       ++stats_.pixels_tested;
       if (!black(idx)) continue;
       Roundel r;
-      if (test_candidate(idx, &r)) {
+      if (test_candidate(idx, &r) == Verdict::roundel) {
         found.push_back(r);
         if (found.size() >= wanted) return;
       }
@@ -172,20 +174,8 @@ void RoundelDetector::scan(const cv::Rect& area, std::size_t wanted, std::vector
 
 std::vector<Roundel> RoundelDetector::detect(const cv::Mat& gray, std::size_t wanted, const std::vector<cv::Point2d>& hints,
                                              bool full_search_if_missing) {
-  CV_Assert(gray.type() == CV_8UC1 && gray.isContinuous());
   stats_ = DetectorStats();
-  data_ = gray.data;
-  if (gray.cols != width_ || gray.rows != height_) {
-    width_ = gray.cols;
-    height_ = gray.rows;
-    mark_.assign(static_cast<std::size_t>(width_) * height_, 0);
-    next_id_ = frame_base_ = 1;
-  }
-  if (next_id_ > 0xF0000000u) {  // ids about to wrap: clear once in a long while
-    std::fill(mark_.begin(), mark_.end(), 0);
-    next_id_ = 1;
-  }
-  frame_base_ = next_id_;  // everything marked before is from older frames
+  begin_pass(gray);
   std::vector<Roundel> found;
   const cv::Rect image(0, 0, width_, height_);
   // Tracking: for each last centre not yet matched by a roundel found, scan a
@@ -211,6 +201,7 @@ std::vector<Roundel> RoundelDetector::detect(const cv::Mat& gray, std::size_t wa
   if (found.size() < wanted && (hints.empty() || full_search_if_missing)) {
     stats_.full_search = true;
     // The whole image; what is left of a candidate search costs nothing twice.
+    stats_.thresholds.push_back(threshold_);
     scan(image, wanted + 8, found);  // a few spare candidates for identification
     if (found.size() < wanted) {
       // Lost with this threshold: one more try in the same frame with the
@@ -220,11 +211,70 @@ std::vector<Roundel> RoundelDetector::detect(const cv::Mat& gray, std::size_t wa
         threshold_ = otsu;
         frame_base_ = next_id_;
         found.clear();
+        stats_.thresholds.push_back(threshold_);
         scan(image, wanted + 8, found);
       }
     }
   }
   std::sort(found.begin(), found.end(), [](const Roundel& a, const Roundel& b) { return a.score > b.score; });
+  return found;
+}
+
+std::string RoundelDetector::explain(const cv::Mat& gray, int threshold, const cv::Point2d& centre, double radius) {
+  begin_pass(gray);
+  const int keep = threshold_;
+  threshold_ = threshold;
+  // The first black pixel met going right from the centre, then left.
+  const int y = static_cast<int>(std::lround(centre.y));
+  std::string v = "no black";
+  bool met = false;
+  if (y >= 0 && y < height_)
+    for (int dir : {1, -1})
+      for (int k = 0; !met && k <= static_cast<int>(radius) + 2; ++k) {
+        const int x = static_cast<int>(std::lround(centre.x)) + dir * k;
+        if (x < 0 || x >= width_) break;
+        if (!black(y * width_ + x)) continue;
+        Roundel r;
+        static const char* names[] = {"roundel", "clipped", "small", "filled", "open disc", "concentric", "round", "ratio"};
+        v = names[static_cast<int>(test_candidate(y * width_ + x, &r))];
+        if (v == "roundel") {
+          char buf[160];
+          std::snprintf(buf, sizeof buf, "roundel (%.1f, %.1f) %.1f x %.1f ring %d disc %d", r.u, r.v, r.semi_major, r.semi_minor,
+                        r.ring_pixels, r.disc_pixels);
+          v = buf;
+        }
+        met = true;
+      }
+  threshold_ = keep;
+  return v;
+}
+
+void RoundelDetector::begin_pass(const cv::Mat& gray) {
+  CV_Assert(gray.type() == CV_8UC1 && gray.isContinuous());
+  data_ = gray.data;
+  if (gray.cols != width_ || gray.rows != height_) {
+    width_ = gray.cols;
+    height_ = gray.rows;
+    mark_.assign(static_cast<std::size_t>(width_) * height_, 0);
+    next_id_ = frame_base_ = 1;
+  }
+  if (next_id_ > 0xF0000000u) {  // ids about to wrap: clear once in a long while
+    std::fill(mark_.begin(), mark_.end(), 0);
+    next_id_ = 1;
+  }
+  frame_base_ = next_id_;  // everything marked before is from older frames (or passes)
+}
+
+std::vector<Roundel> RoundelDetector::detect_at(const cv::Mat& gray, int threshold, std::size_t max_found, const cv::Rect& area) {
+  begin_pass(gray);
+  const int keep = threshold_;
+  threshold_ = std::clamp(threshold, 1, 255);
+  std::vector<Roundel> found;
+  const cv::Rect a = area.area() > 0 ? area & cv::Rect(0, 0, width_, height_) : cv::Rect(0, 0, width_, height_);
+  stats_.thresholds.push_back(threshold_);
+  if (a.area() > 0) scan(a, max_found, found);
+  threshold_ = keep;
+  std::sort(found.begin(), found.end(), [](const Roundel& x, const Roundel& y) { return x.score > y.score; });
   return found;
 }
 

@@ -19,7 +19,8 @@ KeypointInitialiser::KeypointInitialiser(const InitialiserParams& params)
 }
 
 void KeypointInitialiser::load(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": no keypoint learning data (run vsgrasp-learn-box)");
+  if (!std::filesystem::is_regular_file(path))
+    throw std::runtime_error(path + ": no keypoint learning data (made by the build, target vsgrasp_box_keypoints, or by vsgrasp-learn-box --out)");
   try {
     kp_->loadLearningData(path, true);
   } catch (const vpException& e) {
@@ -31,7 +32,9 @@ void KeypointInitialiser::load(const std::string& path) {
   if (reference_ == 0) throw std::runtime_error(path + ": keypoint learning data is empty");
 }
 
-void KeypointInitialiser::save(const std::string& path) { kp_->saveLearningData(path, true, true); }
+// Binary, without the training images: matching needs only the keypoints, their
+// descriptors and 3D points (the images would only serve to draw the matches).
+void KeypointInitialiser::save(const std::string& path) { kp_->saveLearningData(path, true, false); }
 
 std::size_t KeypointInitialiser::learn(const vpImage<unsigned char>& I, const vpCameraParameters& cam,
                                        const vpHomogeneousMatrix& cMo, const std::vector<vpPolygon>& polygons,

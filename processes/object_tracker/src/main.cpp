@@ -7,20 +7,21 @@
 #include <iomanip>
 #include <opencv2/imgproc.hpp>
 
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/camera/offline_frames.hpp"
-#include "vsgrasp/common/calibration_file.hpp"
-#include "vsgrasp/common/camera_model.hpp"
-#include "vsgrasp/common/cli.hpp"
-#include "vsgrasp/common/config.hpp"
-#include "vsgrasp/common/image_convert.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/newest_image_loop.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/files/config.hpp"
+#include "vsgrasp/image_loop/newest_image_loop.hpp"
+#include "vsgrasp/lcm/cli.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/object_tracker/keypoint_file.hpp"
 #include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
 #include "vsgrasp/object_tracker/model_files.hpp"
 #include "vsgrasp/object_tracker/object_tracker.hpp"
+#include "vsgrasp/vision/calibration_file.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/image_convert.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::object;
@@ -72,7 +73,7 @@ int main(int argc, char** argv) {
   app.add_option("--init-pose", init_pose, "initial pose, ViSP .pos (tx ty tz thetaux thetauy thetauz)");
   std::string init_click;
   app.add_option("--init-click", init_click, "manual initialisation: click the points of this .init file (needs a display)");
-  std::string keypoints = std::string(VSGRASP_MODELS_DIR) + "/box_keypoints.bin";
+  std::string keypoints = box_keypoints_path();
   bool auto_init = false, no_auto_init = false;
   app.add_option("--keypoints", keypoints, "keypoint learning data for automatic (re)initialisation (vsgrasp-learn-box)")
       ->capture_default_str();

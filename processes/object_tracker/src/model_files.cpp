@@ -7,8 +7,8 @@
 #include <vector>
 #include <visp3/core/vpThetaUVector.h>
 
-#include "vsgrasp/common/cao_file.hpp"
-#include "vsgrasp/common/config.hpp"
+#include "vsgrasp/files/cao_file.hpp"
+#include "vsgrasp/files/config.hpp"
 
 namespace vsgrasp::object {
 

@@ -9,11 +9,11 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "vsgrasp/common/camera_model.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/image_convert.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/object_tracker/model_files.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/image_convert.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 namespace vsgrasp::object {
 

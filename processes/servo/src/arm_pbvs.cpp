@@ -1,50 +1,46 @@
+// Stage 2's control law (the ARM_SERVO stage, stages/arm_servo.cpp, calls it
+// once per image), written as ViSP's PBVS tutorials write theirs: a vpServo
+// task on a translation and a theta-u feature built from cdMc, here the hand's
+// error h*Mh (the hand h is the servo's "camera", s* = 0), with the robot
+// Jacobian eJe of the nominal arm and the twist hVe of the wrist -> hand
+// offset; then the joint-limit avoidance as a secondary task.
 #include "vsgrasp/servo/arm_pbvs.hpp"
 
+#include <visp3/core/vpEigenConversion.h>
 #include <visp3/core/vpVelocityTwistMatrix.h>
-#include <visp3/vs/vpAdaptiveGain.h>
-#include <visp3/vs/vpServo.h>
 #include <visp3/visual_features/vpFeatureThetaU.h>
 #include <visp3/visual_features/vpFeatureTranslation.h>
+#include <visp3/vs/vpAdaptiveGain.h>
+#include <visp3/vs/vpServo.h>
 
 namespace vsgrasp::servo {
-
-namespace {
-vpMatrix to_vp(const Eigen::MatrixXd& m) {
-  vpMatrix out(static_cast<unsigned>(m.rows()), static_cast<unsigned>(m.cols()));
-  for (Eigen::Index r = 0; r < m.rows(); ++r)
-    for (Eigen::Index c = 0; c < m.cols(); ++c) out[static_cast<unsigned>(r)][static_cast<unsigned>(c)] = m(r, c);
-  return out;
-}
-Eigen::MatrixXd to_eigen(const vpMatrix& m) {
-  Eigen::MatrixXd out(m.getRows(), m.getCols());
-  for (unsigned r = 0; r < m.getRows(); ++r)
-    for (unsigned c = 0; c < m.getCols(); ++c) out(r, c) = m[r][c];
-  return out;
-}
-}  // namespace
 
 ArmPbvs::ArmPbvs(KinematicChain arm, const vpHomogeneousMatrix& eMh, ArmPbvsOptions options)
     : arm_(std::move(arm)), eMh_(eMh), options_(options) {
   if (arm_.dof() != 5) throw std::invalid_argument("ArmPbvs: the arm chain must have 5 joints");
   options_.gain.validate("arm gain");
+  // The features: t and theta u of h*Mh; the desired ones from the identity (s* = 0).
   t_ = std::make_unique<vpFeatureTranslation>(vpFeatureTranslation::cdMc);
-  td_ = std::make_unique<vpFeatureTranslation>(vpFeatureTranslation::cdMc);
   tu_ = std::make_unique<vpFeatureThetaU>(vpFeatureThetaU::cdRc);
+  td_ = std::make_unique<vpFeatureTranslation>(vpFeatureTranslation::cdMc);
   tud_ = std::make_unique<vpFeatureThetaU>(vpFeatureThetaU::cdRc);
-  lambda_ = std::make_unique<vpAdaptiveGain>(options_.gain.l0, options_.gain.linf, options_.gain.l0_slope);
+  td_->buildFrom(vpHomogeneousMatrix());
+  tud_->buildFrom(vpHomogeneousMatrix());
+  // The task: qdot = -lambda (L hVe eJe)^+ e.
   task_ = std::make_unique<vpServo>();
   task_->setServo(vpServo::EYEINHAND_L_cVe_eJe);
   task_->setInteractionMatrixType(vpServo::CURRENT, vpServo::PSEUDO_INVERSE);
-  // s* = 0: the desired features are built from the identity.
-  td_->buildFrom(vpHomogeneousMatrix());
-  tud_->buildFrom(vpHomogeneousMatrix());
   task_->addFeature(*t_, *td_);
-  const unsigned rot = options_.control_rotation_z
-                           ? vpFeatureThetaU::selectTUx() | vpFeatureThetaU::selectTUy() | vpFeatureThetaU::selectTUz()
-                           : vpFeatureThetaU::selectTUx() | vpFeatureThetaU::selectTUy();
-  task_->addFeature(*tu_, *tud_, rot);
-  // hVe: twist of the wrist frame e expressed in the hand frame h.
+  // Five joints: theta u z (the rotation about the vertical, the box's axis)
+  // is left out unless control_rotation_z, which makes the task square.
+  const unsigned rotation = options_.control_rotation_z
+                                ? vpFeatureThetaU::selectTUx() | vpFeatureThetaU::selectTUy() | vpFeatureThetaU::selectTUz()
+                                : vpFeatureThetaU::selectTUx() | vpFeatureThetaU::selectTUy();
+  task_->addFeature(*tu_, *tud_, rotation);
+  // hVe: the twist of the wrist frame e expressed in the hand frame h.
   task_->set_cVe(vpVelocityTwistMatrix(eMh_.inverse()));
+  // lambda(|e|_inf) = (l0 - linf) exp(-l0' |e|_inf / (l0 - linf)) + linf.
+  lambda_ = std::make_unique<vpAdaptiveGain>(options_.gain.l0, options_.gain.linf, options_.gain.l0_slope);
 }
 
 ArmPbvs::~ArmPbvs() = default;
@@ -62,35 +58,31 @@ vpHomogeneousMatrix ArmPbvs::hand_error(const vpHomogeneousMatrix& cMo, const vp
 
 ArmPbvsOutput ArmPbvs::compute(const vpHomogeneousMatrix& hsMh, const Eigen::VectorXd& q) {
   ArmPbvsOutput out;
+  // The current features from the error pose.
   t_->buildFrom(hsMh);
   tu_->buildFrom(hsMh);
-  const Eigen::MatrixXd eJe = arm_.jacobian_tip(q);
-  task_->set_eJe(to_vp(eJe));
-  // The gain from the current error (vpAdaptiveGain on the infinity norm).
-  const vpColVector e_now = [&] {
-    vpColVector e(6);
-    for (unsigned i = 0; i < 3; ++i) e[i] = (*t_)[i];
-    for (unsigned i = 0; i < 3; ++i) e[3 + i] = (*tu_)[i];
-    return e;
-  }();
-  for (int i = 0; i < 6; ++i) out.error[i] = e_now[static_cast<unsigned>(i)];
-  vpColVector e_sel(options_.control_rotation_z ? 6 : 5);
-  for (unsigned i = 0; i < e_sel.size(); ++i) e_sel[i] = e_now[i];
-  out.gain = lambda_->value(e_sel.getMaxValue() > -e_sel.getMinValue() ? e_sel.getMaxValue() : -e_sel.getMinValue());  // infinity norm, as vpServo does
+  vpColVector e(6);
+  for (unsigned i = 0; i < 3; ++i) {
+    e[i] = (*t_)[i];
+    e[3 + i] = (*tu_)[i];
+  }
+  for (int i = 0; i < 6; ++i) out.error[i] = e[static_cast<unsigned>(i)];
+  // The robot Jacobian at the measured joints (nominal model).
+  vpMatrix eJe;
+  vp::eigen2visp(Eigen::MatrixXd(arm_.jacobian_tip(q)), eJe);
+  task_->set_eJe(eJe);
+  // The gain from the controlled features' error (infinity norm), then the law.
+  out.gain = (*lambda_)(e.extract(0, options_.control_rotation_z ? 6 : 5));
   task_->setLambda(out.gain);
   const vpColVector qdot = task_->computeControlLaw();
-  out.qdot = Eigen::VectorXd(qdot.size());
-  for (unsigned i = 0; i < qdot.size(); ++i) out.qdot[i] = qdot[i];
-  J_ = to_eigen(task_->getTaskJacobian());
-  const vpColVector err = task_->getError();
-  out.task_error = Eigen::VectorXd(err.size());
-  for (unsigned i = 0; i < err.size(); ++i) out.task_error[i] = err[i];
+  vp::visp2eigen(qdot, out.qdot);
+  vp::visp2eigen(task_->getError(), out.task_error);
+  // The secondary task: joint-limit avoidance through the large projection
+  // operator (joint_limit_avoidance.cpp says why it is not vpServo's).
   if (options_.joint_limit_avoidance) {
-    const auto jla = joint_limit_avoidance(J_, out.task_error, q, out.qdot, arm_.lower(), arm_.upper(),
-                                           options_.avoidance);
-    out.qdot += jla.q2;
-    out.joints_avoiding = static_cast<int>(jla.active.size());
-    out.joints_not_correctable = static_cast<int>(jla.not_correctable.size());
+    Eigen::MatrixXd J;
+    vp::visp2eigen(task_->getTaskJacobian(), J);
+    out.qdot += joint_limit_avoidance(J, out.task_error, q, out.qdot, arm_.lower(), arm_.upper(), options_.avoidance).q2;
   }
   return out;
 }

@@ -73,7 +73,7 @@ BasePbvsOutput BasePbvs::compute(const vpHomogeneousMatrix& bsMb) {
     e_sel[1] = out.error[1];
     e_sel[2] = out.error[5];
   }
-  out.gain = lambda_->value(e_sel.getMaxValue() > -e_sel.getMinValue() ? e_sel.getMaxValue() : -e_sel.getMinValue());  // infinity norm, as vpServo does
+  out.gain = (*lambda_)(e_sel);  // on the infinity norm of the controlled features' error
   task_->setLambda(out.gain);
   const vpColVector v = task_->computeControlLaw();
   out.velocity[0] = v[0];

@@ -1,3 +1,4 @@
+// Own version, not vpServo's (ViSP 3.5): its getLargeP() blends into I - J^+J below ||e|| = 0.1 (fixed; metres here, so all of stage 2: zero for the square task) and its secondaryTaskJointLimitAvoidance() skips a joint when |qdot_i| >= |(P g)_i| (test_servo_visp.cpp shows both).
 #include "vsgrasp/servo/joint_limit_avoidance.hpp"
 
 #include <Eigen/SVD>

@@ -5,21 +5,22 @@
 // stamped with the utime of the image its inputs came from.
 //
 // A cycle runs when the hand and the object pose of the same image are both
-// in, or --pair-wait wall seconds after the first of them (the other is then
+// in, or pair_wait wall seconds after the first of them (the other is then
 // missing or older, and the state machine decides whether it may go on).
-// Without any pose, a cycle still runs every 0.2 s of wall time so that stale
-// inputs stop the robot.
+// Without any pose, a cycle still runs every idle_cycle_period of wall time so
+// that stale inputs stop the robot (PosePairing, pose_pairing.hpp).
 #include <chrono>
 #include <optional>
 
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/base_command_t.hpp"
-#include "vsgrasp/common/cli.hpp"
-#include "vsgrasp/common/config.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/files/config.hpp"
 #include "vsgrasp/hand_command_t.hpp"
 #include "vsgrasp/joint_command_t.hpp"
+#include "vsgrasp/lcm/cli.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/servo/pose_pairing.hpp"
 #include "vsgrasp/servo/servo_state_machine.hpp"
 
 using namespace vsgrasp;
@@ -51,15 +52,15 @@ int main(int argc, char** argv) {
   std::string offset_path = std::string(VSGRASP_MODELS_DIR) + "/grasp_offset.yaml";
   std::string mode;
   bool start = false;
-  double pair_wait = 0.15;
+  double pair_wait = -1;
   app.add_option("--config", config_path, "servo settings (YAML)")->capture_default_str();
   app.add_option("--model", model_path, "nominal robot model (URDF)")->capture_default_str();
   app.add_option("--grasp-offset", offset_path, "taught grasp oMh* and cMdBox (YAML); teach mode writes it")
       ->capture_default_str();
   app.add_option("--mode", mode, "pbvs | open-loop (default: the config's)")->check(CLI::IsMember({"pbvs", "open-loop"}));
   app.add_flag("--start", start, "start a grasp as soon as the inputs are there");
-  app.add_option("--pair-wait", pair_wait, "wall seconds to wait for the other tracker's pose of an image")
-      ->capture_default_str();
+  app.add_option("--pair-wait", pair_wait,
+                 "wall seconds to wait for the other tracker's pose of an image (default: the config's pair_wait)");
   if (int rc = parse_command_line(app, argc, argv, common, "vsgrasp-servo"); rc >= 0) return rc;
 
   std::shared_ptr<const RobotModel> model;
@@ -68,7 +69,8 @@ int main(int argc, char** argv) {
   try {
     model = RobotModel::load(model_path);
     config = load_servo_config(config_path);
-    if (!mode.empty()) config.mode = mode;
+    if (!mode.empty()) config.mode = *parse_mode(mode);
+    if (pair_wait >= 0) config.pair_wait = pair_wait;
     config.grasp_offset_file = offset_path;
   } catch (const std::exception& e) {
     log_error(e.what());
@@ -96,8 +98,7 @@ int main(int argc, char** argv) {
   if (!node) return 2;
   Clock clock = make_clock(common);
   using wall = std::chrono::steady_clock;
-  int64_t last_cycle_source = 0, latest_source = 0, pending_source = 0;
-  wall::time_point pending_deadline{}, last_cycle_wall = wall::now();
+  PosePairing pairing(config.pair_wait, config.idle_cycle_period, wall::now());
   int64_t cycles = 0;
   State last_state = sm->state();
 
@@ -131,20 +132,12 @@ int main(int argc, char** argv) {
     if (cy.status.state != last_state || cy.transitioned)
       log_info(state_name(last_state), " -> ", cy.status.state_name, ": ", cy.status.transition_reason);
     last_state = cy.status.state;
-    last_cycle_source = source;
-    last_cycle_wall = wall::now();
-    pending_source = 0;
+    pairing.ran(source, wall::now());
     ++cycles;
   };
   auto on_pose = [&](int64_t source) {
-    latest_source = std::max(latest_source, source);
-    if (source <= last_cycle_source) return;
-    if (sm->object().source_utime == source && sm->hand().source_utime == source) {
-      run_cycle(source);
-      return;
-    }
-    if (pending_source == 0) pending_deadline = wall::now() + std::chrono::duration_cast<wall::duration>(std::chrono::duration<double>(pair_wait));
-    pending_source = std::max(pending_source, source);
+    if (const auto image = pairing.on_pose(source, sm->object().source_utime, sm->hand().source_utime, wall::now()))
+      run_cycle(*image);
   };
 
   // Every utime from the network is checked by the clock before the state
@@ -183,7 +176,7 @@ int main(int argc, char** argv) {
       if (v == Clock::Verdict::Restarted) {
         log_warn("ROBOT_STATE: the clock went back to ", m.utime, ": the robot or the simulator restarted");
         sm->on_clock_restart(clock.now());
-        last_cycle_source = latest_source = pending_source = 0;
+        pairing.forget();
       }
       why = sm->on_robot_state(m, clock.now());
     }
@@ -201,18 +194,16 @@ int main(int argc, char** argv) {
   node->subscribe<servo_control_t>("SERVO_CONTROL", [&](const servo_control_t& m, const MessageInfo&) {
     const std::string why = sm->on_control(m, clock.now());
     if (!why.empty()) log_warn("SERVO_CONTROL refused: ", why);
-    run_cycle(last_cycle_source);  // a stop takes effect now, not at the next image
+    run_cycle(pairing.last_cycle_source());  // a stop takes effect now, not at the next image
   });
 
-  log_info("mode ", sm->mode(), ", LCM ", node->url(), offset ? ", grasp taught" : ", no grasp taught");
+  log_info("mode ", mode_name(sm->mode()), ", LCM ", node->url(), offset ? ", grasp taught" : ", no grasp taught");
   while (!shutdown_requested()) {
     if (node->handle(0.005) < 0 && shutdown_requested()) break;
-    const auto t = wall::now();
-    if (pending_source != 0 && t >= pending_deadline) run_cycle(pending_source);
-    else if (t - last_cycle_wall > std::chrono::milliseconds(200) && sm->robot().received) run_cycle(latest_source);
+    if (const auto due = pairing.due(wall::now(), sm->robot().received)) run_cycle(*due);
   }
   // Leave the robot still.
-  const ServoCycle cy = sm->step(clock.now(), last_cycle_source);
+  const ServoCycle cy = sm->step(clock.now(), pairing.last_cycle_source());
   const int64_t t = clock.is_sim() ? clock.now() : wall_utime();
   node->publish("ARM_COMMAND", joint_command(t, cy.commands.source_utime, kArmJoints.data(), kArmJoints.size(),
                                              Eigen::VectorXd::Zero(5)));

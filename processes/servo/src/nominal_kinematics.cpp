@@ -3,24 +3,21 @@
 #include <Eigen/SVD>
 #include <cmath>
 #include <stdexcept>
+#include <visp3/core/vpEigenConversion.h>
 
 namespace vsgrasp::servo {
 
 vpHomogeneousMatrix to_vp(const Eigen::Isometry3d& T) {
   vpHomogeneousMatrix M;
-  for (unsigned r = 0; r < 3; ++r) {
-    for (unsigned c = 0; c < 3; ++c) M[r][c] = T.linear()(r, c);
-    M[r][3] = T.translation()[r];
-  }
+  vp::eigen2visp(Eigen::MatrixXd(T.matrix()), M);
   return M;
 }
 
 Eigen::Isometry3d to_eigen(const vpHomogeneousMatrix& M) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  for (unsigned r = 0; r < 3; ++r) {
-    for (unsigned c = 0; c < 3; ++c) T.linear()(r, c) = M[r][c];
-    T.translation()[r] = M[r][3];
-  }
+  Eigen::Matrix4d m;
+  vp::visp2eigen(M, m);
+  Eigen::Isometry3d T;
+  T.matrix() = m;
   return T;
 }
 

@@ -5,7 +5,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "vsgrasp/common/config.hpp"
+#include "vsgrasp/files/config.hpp"
 
 namespace vsgrasp::servo {
 
@@ -25,11 +25,35 @@ void ServoConfig::validate() const {
   pos(arm_tolerance_translation, "arm_tolerance_translation");
   pos(arm_tolerance_rotation, "arm_tolerance_rotation");
   pos(lift_speed, "lift_speed");
-  if (mode != "pbvs" && mode != "open-loop") throw std::invalid_argument("mode must be 'pbvs' or 'open-loop'");
+  pos(future_bound, "future_bound");
+  if (!std::isfinite(pair_wait) || pair_wait < 0) throw std::invalid_argument("pair_wait must be >= 0");
+  pos(idle_cycle_period, "idle_cycle_period");
+  pos(reach_tolerance, "reach_tolerance");
+  pos(via_point_tolerance, "via_point_tolerance");
+  pos(via_point_progress, "via_point_progress");
+  pos(via_point_stall_time, "via_point_stall_time");
+  pos(hand_wait_timeout, "hand_wait_timeout");
+  pos(descent_progress, "descent_progress");
+  pos(open_loop_grasp_tolerance, "open_loop_grasp_tolerance");
+  pos(teach_timeout, "teach_timeout");
+  pos(teach_pair_bound, "teach_pair_bound");
+  if (!(approach_back_max_fraction >= 0 && approach_back_max_fraction < 1))
+    throw std::invalid_argument("approach_back_max_fraction must be in [0, 1)");
+  auto weights = [](const double* w, int n, const char* what) {
+    for (int i = 0; i < n; ++i)
+      if (!std::isfinite(w[i]) || w[i] < 0) throw std::invalid_argument(std::string(what) + " must be finite and >= 0");
+  };
+  weights(hand_move_weights, 6, "hand_move_weights");
+  weights(grasp_ik_weights, 6, "grasp_ik_weights");
+  weights(&grasp_ik_free_yaw_weight, 1, "grasp_ik_free_yaw_weight");
+  for (double q : arm_ik_seed)
+    if (!std::isfinite(q)) throw std::invalid_argument("arm_ik_seed must be finite");
   if (acquire_frames < 1 || base_converged_cycles < 1 || arm_converged_cycles < 1 || open_loop_object_frames < 1)
     throw std::invalid_argument("frame and cycle counts must be >= 1");
   if (!(avoidance.rho > 0 && avoidance.rho < 0.5 && avoidance.rho1 > 0 && avoidance.rho1 < 1))
     throw std::invalid_argument("avoidance: need 0 < rho < 0.5 and 0 < rho1 < 1");
+  pos(avoidance.e0, "avoidance_e0");
+  pos(avoidance.min_projection, "avoidance_min_projection");
 }
 
 namespace {
@@ -54,8 +78,23 @@ ServoConfig load_servo_config(const std::string& path, ServoConfig c) {
   auto boolean = [](bool& b) { return Setter([&b](const ConfigNode& n) { b = n.as_bool(); }); };
   auto str = [](std::string& s) { return Setter([&s](const ConfigNode& n) { s = n.as_string(); }); };
   auto gain = [](AdaptiveGainParams& g) { return Setter([&g](const ConfigNode& n) { g = read_gain(n); }); };
+  auto array = [](double* a, std::size_t size) {
+    return Setter([a, size](const ConfigNode& n) {
+      const auto v = n.as_doubles(size);
+      for (std::size_t i = 0; i < size; ++i) a[i] = v[i];
+    });
+  };
+  auto mode = [](ServoMode& m) {
+    return Setter([&m](const ConfigNode& n) {
+      const auto parsed = parse_mode(n.as_string());
+      if (!parsed) n.fail("mode must be 'pbvs' or 'open-loop'");
+      m = *parsed;
+    });
+  };
   const std::map<std::string, Setter> keys = {
       {"stale_bound", dbl(c.stale_bound)}, {"pair_bound", dbl(c.pair_bound)}, {"hold_timeout", dbl(c.hold_timeout)},
+      {"future_bound", dbl(c.future_bound)}, {"pair_wait", dbl(c.pair_wait)},
+      {"idle_cycle_period", dbl(c.idle_cycle_period)},
       {"acquire_frames", integer(c.acquire_frames)}, {"search_pitch", dbl(c.search_pitch)},
       {"search_yaw_min", dbl(c.search_yaw_min)}, {"search_yaw_max", dbl(c.search_yaw_max)},
       {"search_head_speed", dbl(c.search_head_speed)}, {"search_sweeps_before_base", integer(c.search_sweeps_before_base)},
@@ -68,11 +107,20 @@ ServoConfig load_servo_config(const std::string& path, ServoConfig c) {
       {"base_timeout", dbl(c.base_timeout)}, {"approach_height", dbl(c.approach_height)},
       {"prepare_joint_gain", dbl(c.prepare_joint_gain)}, {"cartesian_gain", dbl(c.cartesian_gain)},
       {"cartesian_speed", dbl(c.cartesian_speed)}, {"cartesian_tolerance", dbl(c.cartesian_tolerance)},
-      {"approach_back", dbl(c.approach_back)}, {"prepare_tolerance", dbl(c.prepare_tolerance)},
+      {"approach_back", dbl(c.approach_back)}, {"approach_back_max_fraction", dbl(c.approach_back_max_fraction)},
+      {"arm_ik_seed", array(c.arm_ik_seed, 5)}, {"reach_tolerance", dbl(c.reach_tolerance)},
+      {"hand_move_weights", array(c.hand_move_weights, 6)}, {"grasp_ik_weights", array(c.grasp_ik_weights, 6)},
+      {"grasp_ik_free_yaw_weight", dbl(c.grasp_ik_free_yaw_weight)},
+      {"via_point_tolerance", dbl(c.via_point_tolerance)}, {"via_point_progress", dbl(c.via_point_progress)},
+      {"via_point_stall_time", dbl(c.via_point_stall_time)}, {"hand_wait_timeout", dbl(c.hand_wait_timeout)},
+      {"descent_progress", dbl(c.descent_progress)},
+      {"open_loop_grasp_tolerance", dbl(c.open_loop_grasp_tolerance)},
+      {"teach_timeout", dbl(c.teach_timeout)}, {"teach_pair_bound", dbl(c.teach_pair_bound)},
       {"head_tolerance", dbl(c.head_tolerance)}, {"prepare_timeout", dbl(c.prepare_timeout)},
       {"arm_gain", gain(c.arm_gain)}, {"control_rotation_z", boolean(c.control_rotation_z)},
       {"joint_limit_avoidance", boolean(c.joint_limit_avoidance)}, {"latch_object", boolean(c.latch_object)}, {"avoidance_rho", dbl(c.avoidance.rho)},
-      {"avoidance_rho1", dbl(c.avoidance.rho1)}, {"avoidance_lambda_tune", dbl(c.avoidance.lambda_tune)},
+      {"avoidance_rho1", dbl(c.avoidance.rho1)}, {"avoidance_lambda_tune", dbl(c.avoidance.lambda_tune)}, {"avoidance_e0", dbl(c.avoidance.e0)},
+      {"avoidance_min_projection", dbl(c.avoidance.min_projection)},
       {"arm_max_speed", dbl(c.arm_max_speed)}, {"approach_tolerance", dbl(c.approach_tolerance)},
       {"arm_tolerance_translation", dbl(c.arm_tolerance_translation)},
       {"arm_tolerance_rotation", dbl(c.arm_tolerance_rotation)}, {"arm_converged_cycles", integer(c.arm_converged_cycles)},
@@ -83,11 +131,8 @@ ServoConfig load_servo_config(const std::string& path, ServoConfig c) {
       {"hand_closed_empty", dbl(c.hand_closed_empty)}, {"lift_height", dbl(c.lift_height)},
       {"lift_speed", dbl(c.lift_speed)}, {"lift_hold", dbl(c.lift_hold)}, {"grasp_timeout", dbl(c.grasp_timeout)},
       {"lift_timeout", dbl(c.lift_timeout)}, {"open_loop_object_frames", integer(c.open_loop_object_frames)},
-      {"grasp_offset_file", str(c.grasp_offset_file)}, {"mode", str(c.mode)},
-      {"carry_hand", Setter([&c](const ConfigNode& n) {
-         const auto v = n.as_doubles(3);
-         for (int i = 0; i < 3; ++i) c.carry_hand[i] = v[static_cast<std::size_t>(i)];
-       })},
+      {"grasp_offset_file", str(c.grasp_offset_file)}, {"mode", mode(c.mode)},
+      {"carry_hand", array(c.carry_hand, 3)},
   };
   for (const auto& k : root->keys()) {
     auto it = keys.find(k);

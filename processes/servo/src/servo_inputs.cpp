@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "vsgrasp/common/pose_convert.hpp"
 #include "vsgrasp/servo/nominal_kinematics.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 namespace vsgrasp::servo {
 
@@ -52,6 +52,32 @@ std::string read_joint_state(const joint_state_t& m, const RobotModel& model, Ro
   r.received = true;
   r.utime = m.utime;
   *out = r;
+  return "";
+}
+
+std::string accept_tracked_pose(const tracked_pose_t& m, const char* child, const char* what, int64_t now,
+                                int64_t future_bound, PoseInput* p) {
+  std::string why = check_tracked_pose(m, child);
+  if (why.empty() && p->received && m.source_utime <= p->source_utime)
+    why = std::string("not newer than the last ") + what + " pose";
+  if (why.empty() && now > 0 && m.source_utime > now + future_bound) why = "from the future";
+  if (!why.empty()) return why;
+  p->received = true;
+  p->status = m.status;
+  p->source_utime = m.source_utime;
+  p->reason = m.reason;
+  p->M = m.status == tracked_pose_t::STATUS_TRACKING ? to_vp(m.pose) : vpHomogeneousMatrix();
+  return "";
+}
+
+std::string accept_robot_state(const joint_state_t& m, const RobotModel& model, int64_t now, int64_t future_bound,
+                               RobotInput* r) {
+  RobotInput parsed;
+  std::string why = read_joint_state(m, model, &parsed);
+  if (why.empty() && now > 0 && m.utime > now + future_bound) why = "from the future";
+  if (why.empty() && r->received && m.utime < r->utime) why = "older than the last robot state";
+  if (!why.empty()) return why;
+  *r = parsed;
   return "";
 }
 

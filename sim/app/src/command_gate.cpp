@@ -1,4 +1,4 @@
-#include "vsgrasp/sim/command_gate.hpp"
+#include "vsgrasp/sim_app/command_gate.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "vsgrasp/sim/grasp_monitor.hpp"
+#include "vsgrasp/sim_app/grasp_monitor.hpp"
 
 namespace vsgrasp::sim {
 

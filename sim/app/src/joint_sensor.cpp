@@ -1,4 +1,4 @@
-#include "vsgrasp/sim/joint_sensor.hpp"
+#include "vsgrasp/sim_app/joint_sensor.hpp"
 
 #include <algorithm>
 

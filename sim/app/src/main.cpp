@@ -13,13 +13,13 @@
 #include <opencv2/highgui.hpp>
 #include <thread>
 
-#include "vsgrasp/common/cli.hpp"
-#include "vsgrasp/common/config.hpp"
-#include "vsgrasp/common/image_convert.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
-#include "vsgrasp/sim/simulator.hpp"
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
+#include "vsgrasp/files/config.hpp"
+#include "vsgrasp/lcm/cli.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/sim_app/simulator.hpp"
+#include "vsgrasp/vision/image_convert.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::sim;

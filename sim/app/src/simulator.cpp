@@ -1,11 +1,11 @@
-#include "vsgrasp/sim/simulator.hpp"
+#include "vsgrasp/sim_app/simulator.hpp"
 
 #include <cmath>
 
-#include "vsgrasp/common/camera_model.hpp"
-#include "vsgrasp/common/hand_plate_layout.hpp"
-#include "vsgrasp/common/image_convert.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
+#include "vsgrasp/files/hand_plate_layout.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/image_convert.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 namespace vsgrasp::sim {
 

@@ -1,4 +1,4 @@
-#include "vsgrasp/sim/bullet_robot.hpp"
+#include "vsgrasp/sim_physics/bullet_robot.hpp"
 
 #include <urdf_model/model.h>
 

@@ -1,9 +1,9 @@
-#include "vsgrasp/sim/sim_world.hpp"
+#include "vsgrasp/sim_physics/sim_world.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "vsgrasp/sim/bullet_robot.hpp"
+#include "vsgrasp/sim_physics/bullet_robot.hpp"
 
 namespace vsgrasp::sim {
 

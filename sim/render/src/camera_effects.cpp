@@ -1,4 +1,4 @@
-#include "vsgrasp/sim/camera_effects.hpp"
+#include "vsgrasp/sim_render/camera_effects.hpp"
 
 #include <opencv2/calib3d.hpp>
 #include <algorithm>

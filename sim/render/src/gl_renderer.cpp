@@ -1,4 +1,4 @@
-#include "vsgrasp/sim/gl_renderer.hpp"
+#include "vsgrasp/sim_render/gl_renderer.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <EGL/egl.h>

@@ -1,4 +1,4 @@
-#include "vsgrasp/sim/textures.hpp"
+#include "vsgrasp/sim_render/textures.hpp"
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>

@@ -13,12 +13,12 @@
 #include <set>
 
 #include "bot_procman/info2_t.hpp"
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/base_command_t.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
 #include "vsgrasp/joint_command_t.hpp"
 #include "vsgrasp/joint_state_t.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/servo_status_t.hpp"
 #include "vsgrasp/sim_status_t.hpp"
 #include "vsgrasp/tracked_pose_t.hpp"

@@ -16,10 +16,10 @@
 #include <sstream>
 
 #include "process_report.hpp"
-#include "vsgrasp/common/cli.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/log.hpp"
+#include "vsgrasp/base/log.hpp"
 #include "vsgrasp/hostile/battery.hpp"
+#include "vsgrasp/lcm/cli.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::hostile;

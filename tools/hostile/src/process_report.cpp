@@ -12,12 +12,12 @@
 #include <thread>
 
 #include "bot_procman/info2_t.hpp"
+#include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/camera_info_t.hpp"
-#include "vsgrasp/common/clock.hpp"
 #include "vsgrasp/hostile/battery.hpp"
 #include "vsgrasp/image_t.hpp"
+#include "vsgrasp/lcm/handle_until.hpp"
 #include "vsgrasp/servo_control_t.hpp"
-#include "vsgrasp/common/handle_until.hpp"
 #include "vsgrasp/servo_status_t.hpp"
 #include "vsgrasp/sim_control_t.hpp"
 #include "vsgrasp/sim_status_t.hpp"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 
 namespace vsgrasp::hostile {
 

@@ -12,9 +12,9 @@
 #include <lcm/lcm-cpp.hpp>
 #include <memory>
 
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/lcm_relay/relay.hpp"
 
 using namespace vsgrasp;

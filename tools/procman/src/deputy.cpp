@@ -2,7 +2,7 @@
 
 #include <unistd.h>
 
-#include "vsgrasp/common/log.hpp"
+#include "vsgrasp/base/log.hpp"
 #include "vsgrasp/procman/proc_stats.hpp"
 #include "vsgrasp/procman/protocol.hpp"
 

@@ -11,10 +11,10 @@
 #include <set>
 #include <sstream>
 
-#include "vsgrasp/common/cli.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
+#include "vsgrasp/lcm/cli.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/procman/config.hpp"
 #include "vsgrasp/procman/deputy.hpp"
 #include "vsgrasp/procman/event_loop.hpp"

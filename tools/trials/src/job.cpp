@@ -3,10 +3,10 @@
 #include <signal.h>
 #include <sys/stat.h>
 
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
-#include "vsgrasp/sim/scenario.hpp"
+#include "vsgrasp/base/clock.hpp"
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
+#include "vsgrasp/sim_scenario/scenario.hpp"
 #include "vsgrasp/tracked_pose_t.hpp"
 #include "vsgrasp/trial_result_t.hpp"
 #include "vsgrasp/trials/binaries.hpp"

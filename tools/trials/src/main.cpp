@@ -11,9 +11,9 @@
 #include <mutex>
 #include <thread>
 
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/base/clock.hpp"
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/servo_status_t.hpp"
 #include "vsgrasp/trials/binaries.hpp"
 #include "vsgrasp/trials/csv_writer.hpp"

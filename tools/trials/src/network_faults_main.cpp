@@ -15,8 +15,8 @@
 #include <sstream>
 #include <thread>
 
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/trials/binaries.hpp"
 #include "vsgrasp/trials/child_process.hpp"
 #include "vsgrasp/trials/network_fault_campaign.hpp"

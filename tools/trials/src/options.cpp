@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/trials/fault_link.hpp"
 
 namespace vsgrasp::trials {

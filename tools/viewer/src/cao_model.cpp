@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-#include "vsgrasp/common/cao_file.hpp"
+#include "vsgrasp/files/cao_file.hpp"
 
 namespace vsgrasp::viewer {
 

@@ -2,19 +2,20 @@
 // frame and its markers, the desired hand frame and the servo's state, each
 // overlay drawn only on the image it was computed from. A window where a
 // display exists; --headless with --out DIR (PNGs) and/or --video FILE.
+#include <filesystem>
 #include <memory>
 #include <vector>
 
-#include "vsgrasp/common/cli.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/config.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/shutdown.hpp"
+#include "vsgrasp/base/clock.hpp"
+#include "vsgrasp/base/log.hpp"
+#include "vsgrasp/base/shutdown.hpp"
+#include "vsgrasp/files/config.hpp"
+#include "vsgrasp/grasp_offset/grasp_offset.hpp"
+#include "vsgrasp/lcm/cli.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/viewer/cao_model.hpp"
 #include "vsgrasp/viewer/frame_pairing.hpp"
 #include "vsgrasp/viewer/frame_sinks.hpp"
-#include "vsgrasp/viewer/grasp_offset.hpp"
 #include "vsgrasp/viewer/overlay.hpp"
 #include "vsgrasp/viewer/viewer_inputs.hpp"
 
@@ -64,11 +65,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    overlay.oMh_star = load_grasp_offset(grasp_offset);
-    if (overlay.oMh_star)
+    std::error_code ec;
+    if (!grasp_offset.empty() && std::filesystem::exists(grasp_offset, ec)) {
+      overlay.oMh_star = servo::load_grasp_offset(grasp_offset).oMh_star;
       log_info("desired hand frame from ", grasp_offset);
-    else
+    } else {
       log_info("no ", grasp_offset, ": no desired hand frame drawn");
+    }
   } catch (const ConfigError& e) {
     log_warn("grasp offset not used: ", e.what());
   }

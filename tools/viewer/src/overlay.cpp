@@ -4,8 +4,8 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "vsgrasp/common/pose_convert.hpp"
 #include "vsgrasp/viewer/status_panel.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 namespace vsgrasp::viewer {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vsgrasp/common/camera_model.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
 
 namespace vsgrasp::viewer {
 

@@ -1,14 +1,14 @@
 #include "vsgrasp/viewer/viewer_inputs.hpp"
 
+#include "vsgrasp/base/clock.hpp"
+#include "vsgrasp/base/log.hpp"
 #include "vsgrasp/camera_info_t.hpp"
-#include "vsgrasp/common/camera_model.hpp"
-#include "vsgrasp/common/clock.hpp"
-#include "vsgrasp/common/image_convert.hpp"
-#include "vsgrasp/common/log.hpp"
-#include "vsgrasp/common/pose_convert.hpp"
 #include "vsgrasp/image_t.hpp"
 #include "vsgrasp/servo_status_t.hpp"
 #include "vsgrasp/tracked_pose_t.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/image_convert.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
 
 namespace vsgrasp::viewer {
 

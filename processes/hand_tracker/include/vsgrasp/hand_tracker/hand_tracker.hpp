@@ -11,8 +11,9 @@
 #include <optional>
 #include <string>
 
-#include "vsgrasp/common/hand_plate_layout.hpp"
+#include "vsgrasp/files/hand_plate_layout.hpp"
 #include "vsgrasp/hand_tracker/plate_detector.hpp"
+#include "vsgrasp/hand_tracker/plate_layout_fit.hpp"
 #include "vsgrasp/hand_tracker/plate_pose.hpp"
 #include "vsgrasp/image_t.hpp"
 #include "vsgrasp/tracked_pose_t.hpp"
@@ -80,6 +81,7 @@ class HandTracker {
   std::unique_ptr<PlateDetector> detector_;
   PlatePoseEstimator estimator_;
   std::vector<Eigen::Vector3d> object_;
+  LayoutFit fit_;
   camera_info_t camera_;
   bool have_camera_ = false;
   std::optional<vpHomogeneousMatrix> last_pose_;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "vsgrasp/common/hand_plate_layout.hpp"
+#include "vsgrasp/files/hand_plate_layout.hpp"
 
 namespace vsgrasp::hand {
 

@@ -20,6 +20,7 @@
 //    window around each, so its cost does not depend on the image size.
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 namespace vsgrasp::hand {
@@ -47,6 +48,7 @@ struct DetectorStats {
   long pixels_tested = 0;  // pixels classified by the threshold
   long segments = 0;       // flood fills
   bool full_search = false;
+  std::vector<int> thresholds;  // of the whole-image (or area) passes, in order
 };
 
 class RoundelDetector {
@@ -58,8 +60,18 @@ class RoundelDetector {
   // searched only if some are still missing and `full_search_if_missing`.
   std::vector<Roundel> detect(const cv::Mat& gray, std::size_t wanted, const std::vector<cv::Point2d>& hints = {},
                               bool full_search_if_missing = true);
+  // One more pass over the same frame (or over `area` of it) at this
+  // threshold, the detector's own threshold left as it is: up to max_found
+  // roundels, best first. The statistics add up over the frame's passes.
+  std::vector<Roundel> detect_at(const cv::Mat& gray, int threshold, std::size_t max_found, const cv::Rect& area = {});
+  // The image's own threshold (Otsu, from a subsampled histogram).
+  static int otsu_threshold(const cv::Mat& gray);
   // Tell the detector whether the last detection led to a pose (adapts the threshold).
   void feedback(bool success, const std::vector<Roundel>& used);
+
+  // Diagnostics: what the tests make of the ring met first going sideways
+  // from `centre` (within radius px) at this threshold.
+  std::string explain(const cv::Mat& gray, int threshold, const cv::Point2d& centre, double radius);
 
   int threshold() const { return threshold_; }
   const DetectorStats& stats() const { return stats_; }
@@ -75,9 +87,10 @@ class RoundelDetector {
   bool black(int idx) const { return data_[idx] < threshold_; }
   // Flood fill from idx over pixels of the given class; marks them with id.
   Segment fill(int idx, bool want_black, uint32_t id, long cap, const cv::Rect& bounds);
-  bool test_candidate(int idx, Roundel* out);
+  enum class Verdict { roundel, clipped, small, filled, open_disc, concentric, round, ratio };
+  Verdict test_candidate(int idx, Roundel* out);
   void scan(const cv::Rect& area, std::size_t wanted, std::vector<Roundel>& found);
-  static int otsu_threshold(const cv::Mat& gray);
+  void begin_pass(const cv::Mat& gray);  // the frame's pixels, no segment of it marked yet
 
   RoundelParams params_;
   int threshold_;

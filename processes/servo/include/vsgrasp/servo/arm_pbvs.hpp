@@ -42,8 +42,6 @@ struct ArmPbvsOutput {
   Eigen::Matrix<double, 6, 1> error;  // (h*t_h, theta u), m and rad
   Eigen::VectorXd task_error;     // the selected components
   double gain = 0;
-  int joints_avoiding = 0;        // joints the secondary task corrected
-  int joints_not_correctable = 0;
 };
 
 class ArmPbvs {
@@ -55,7 +53,6 @@ class ArmPbvs {
   ArmPbvs(const ArmPbvs&) = delete;
   ArmPbvs& operator=(const ArmPbvs&) = delete;
 
-  const ArmPbvsOptions& options() const { return options_; }
   void set_gain(const AdaptiveGainParams& g);
 
   // The error of the header comment.
@@ -63,9 +60,6 @@ class ArmPbvs {
                                         const vpHomogeneousMatrix& cMh);
   // One control step from h*Mh and the measured arm joints q (5).
   ArmPbvsOutput compute(const vpHomogeneousMatrix& hsMh, const Eigen::VectorXd& q);
-  // The task Jacobian (selected features x 5) of the last compute().
-  const Eigen::MatrixXd& task_jacobian() const { return J_; }
-  const KinematicChain& chain() const { return arm_; }
 
  private:
   KinematicChain arm_;
@@ -75,7 +69,6 @@ class ArmPbvs {
   std::unique_ptr<vpFeatureTranslation> t_, td_;
   std::unique_ptr<vpFeatureThetaU> tu_, tud_;
   std::unique_ptr<vpAdaptiveGain> lambda_;
-  Eigen::MatrixXd J_;
 };
 
 }  // namespace vsgrasp::servo

@@ -43,7 +43,6 @@ class BasePbvs {
   BasePbvs& operator=(const BasePbvs&) = delete;
   void set_gain(const AdaptiveGainParams& g);
   void set_single_dof(bool single);
-  const BasePbvsOptions& options() const { return options_; }
 
   static vpHomogeneousMatrix base_error(const vpHomogeneousMatrix& bMo_desired, const vpHomogeneousMatrix& bMo);
   BasePbvsOutput compute(const vpHomogeneousMatrix& bsMb);

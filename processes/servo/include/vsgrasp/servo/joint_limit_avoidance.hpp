@@ -3,7 +3,7 @@
 // operator of Marey and Chaumette ("A new large projection operator for the
 // redundancy framework", ICRA 2010), written here because ViSP 3.5's
 // vpServo::secondaryTaskJointLimitAvoidance skips the correction of a joint
-// whenever |qdot_i| / |(P g)_i| >= 1 (DESIGN.md).
+// whenever |qdot_i| / |(P g)_i| >= 1 (docs/architecture.md, "Departures from the paper").
 //
 // The primary task e (size k) with Jacobian J (k x n) commands q1 = -lambda J^+ e.
 // The projector onto motions that leave the decrease of ||e|| unchanged is

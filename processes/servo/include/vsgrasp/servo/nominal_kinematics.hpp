@@ -19,6 +19,7 @@ constexpr std::array<const char*, 5> kArmJoints = {"RShoulderPitch", "RShoulderR
                                                    "RWristYaw"};
 constexpr std::array<const char*, 2> kHeadJoints = {"HeadYaw", "HeadPitch"};
 
+// Eigen's isometries and ViSP's homogeneous matrices (vpEigenConversion on their 4x4 matrices).
 vpHomogeneousMatrix to_vp(const Eigen::Isometry3d& T);
 Eigen::Isometry3d to_eigen(const vpHomogeneousMatrix& M);
 

@@ -1,12 +1,14 @@
 #pragma once
 // Every tunable of the servo, with the defaults of the paper's reference code
-// where it has one. A YAML file (processes/servo/servo.yaml is the shipped
-// one) overrides any subset; unknown keys and bad values are errors that name
-// the file, line and key.
+// where it has one: no tuning value is written anywhere else in the servo. A
+// YAML file (processes/servo/servo.yaml is the shipped one) overrides any
+// subset, each key named as the member here; unknown keys and bad values are
+// errors that name the file, line and key.
 #include <string>
 
 #include "vsgrasp/servo/adaptive_gain.hpp"
 #include "vsgrasp/servo/joint_limit_avoidance.hpp"
+#include "vsgrasp/servo/servo_mode.hpp"
 
 namespace vsgrasp::servo {
 
@@ -15,6 +17,16 @@ struct ServoConfig {
   double stale_bound = 0.2;        // s: an input older than this is stale
   double pair_bound = 0.1;         // s: hand and object poses further apart than this are not used together
   double hold_timeout = 10.0;      // s in HOLD before giving up (the object tracker re-detects within it)
+  // s: an input stamped more than this after the servo's now is refused. A
+  // simulator reset starts the next episode 1 s later in sim time, and its
+  // first images may reach the servo before the ROBOT_STATE that moves the
+  // clock (on the wall clock, the process's own 1 s bound is checked first).
+  double future_bound = 2.0;
+  // The process's cycle (wall time): it runs when both poses of an image are
+  // in, or pair_wait after the first of them; without poses, every
+  // idle_cycle_period, so that stale inputs stop the robot.
+  double pair_wait = 0.15;         // s (--pair-wait overrides it)
+  double idle_cycle_period = 0.2;  // s
 
   // ACQUIRE.
   int acquire_frames = 3;          // consecutive TRACKING object poses
@@ -38,6 +50,17 @@ struct ServoConfig {
   // palm height), 10 cm right of where the object will be (outside the
   // camera's lines of sight to it); the rest pose's hanging arm would catch the table.
   double carry_hand[3] = {0.16, -0.32, 0.90};
+  // rad, RShoulderPitch .. RWristYaw: where the IK of the carry posture starts,
+  // and that of the grasp when the grasp file has no taught arm.
+  double arm_ik_seed[5] = {0.3, -0.3, 0.0, 0.5, 0.0};
+  // m: an IK position error above this puts a pose out of the arm's reach
+  // (carry_hand at construction; the pre-grasp and grasp poses in ARM_PREPARE).
+  double reach_tolerance = 0.01;
+  // Weights of (x, y, z, rotation x, y, z) in the torso frame for the nominal
+  // hand's moves (ARM_PREPARE's waypoints, the open loop's descent, the carry
+  // IK): the tilt matters less than the position, the yaw about the vertical
+  // is left free (5 joints).
+  double hand_move_weights[6] = {1, 1, 1, 0.3, 0.3, 0.0};
   double head_track_gain = 1.5;    // 1/s, head pointing at the object
   double head_max_speed = 0.3;     // rad/s (at 15 fps: 20 mrad, 12 px per frame at most)
   double head_dead_band = 0.08;    // rad: the head stays still while the target is this close to the optical axis
@@ -50,8 +73,21 @@ struct ServoConfig {
   double cartesian_speed = 0.08;   // m/s
   double cartesian_tolerance = 0.01; // m: waypoint reached
   double approach_back = 0.05;     // m: the rise waypoint stops this far short of the pre-grasp pose
-  double prepare_tolerance = 0.03; // rad
+  double approach_back_max_fraction = 0.5;  // ... and at most this fraction of the hand's horizontal distance to the torso
   double head_tolerance = 0.02;    // rad
+  // The reachability IK of the pre-grasp and grasp poses: a first pass with
+  // these weights (x, y, z, rotation x, y, z) holds the taught yaw, a second
+  // leaves the yaw nearly free (this weight; with control_rotation_z the yaw
+  // weighs as the tilt, grasp_ik_weights[3]).
+  double grasp_ik_weights[6] = {1, 1, 1, 0.5, 0.5, 0.3};
+  double grasp_ik_free_yaw_weight = 0.01;
+  // The rise waypoint is a via point: passed when the hand is within
+  // via_point_tolerance of it, or when it has not come via_point_progress
+  // nearer for via_point_stall_time (the arm's reach).
+  double via_point_tolerance = 0.03;   // m
+  double via_point_progress = 0.002;   // m
+  double via_point_stall_time = 1.0;   // s
+  double hand_wait_timeout = 3.0;      // s at the pre-grasp pose without the hand TRACKING: FAILED
   double prepare_timeout = 20;     // s
 
   // Stage 2 (ARM_SERVO).
@@ -64,12 +100,13 @@ struct ServoConfig {
   // later poses, which the hand occludes and drags. The object is static
   // (the base has stopped); false follows the tracker throughout.
   bool latch_object = true;
-  JointLimitAvoidanceOptions avoidance;
+  JointLimitAvoidanceOptions avoidance;  // file keys avoidance_rho, _rho1, _lambda_tune, _e0, _min_projection
   double arm_max_speed = 0.4;      // rad/s per joint, direction kept
   double approach_tolerance = 0.004; // m: pre-grasp reached, descend (a hand further off catches the top's edge)
   double arm_tolerance_translation = 0.001;  // m (reference code: 1 mm)
   double arm_tolerance_rotation = 0.0175;    // rad (1 deg)
   int arm_converged_cycles = 3;
+  double descent_progress = 0.0005;  // m: in the descent (also the open loop's), nearer by this counts as progress
   double settle_time = 10.0;       // s in descent after which the looser bounds below are accepted
   double settle_translation = 0.004;  // m
   double settle_rotation = 0.07;      // rad (4 deg)
@@ -88,9 +125,14 @@ struct ServoConfig {
 
   // Open-loop baseline.
   int open_loop_object_frames = 5; // object poses averaged for the one look (and the latch)
+  double open_loop_grasp_tolerance = 0.002;  // m: the nominal hand this near the grasp pose: close the hand
+
+  // Teach.
+  double teach_timeout = 3.0;      // s a TEACH waits for an image in which both trackers track
+  double teach_pair_bound = 0.001; // s: a teach's hand and object poses come from one image
 
   std::string grasp_offset_file;   // models/grasp_offset.yaml
-  std::string mode = "pbvs";       // "pbvs" | "open-loop"
+  ServoMode mode = ServoMode::Pbvs;  // file: "pbvs" | "open-loop"
 
   void validate() const;  // throws std::invalid_argument
 };

@@ -1,4 +1,5 @@
 #pragma once
+// Own version, not ViSP's vpRobot::saturateVelocities: that one is in visp_robot (not linked) and passes non-finite values on, where this returns zero (a safe stop).
 // Velocity saturation that keeps the direction of the command: if any
 // component exceeds its bound, the whole vector is scaled by the same factor.
 #include <Eigen/Core>

@@ -16,7 +16,7 @@
 #include "bot_procman/info2_t.hpp"
 #include "bot_procman/orders2_t.hpp"
 #include "bot_procman/printf_t.hpp"
-#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/procman/process_table.hpp"
 
 namespace vsgrasp::procman {

@@ -1,7 +1,7 @@
 #pragma once
 // One iteration of procman's single-threaded loop: wait (bounded) for LCM
 // traffic, a command's output or an extra fd (stdin), then dispatch.
-#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/procman/process_table.hpp"
 
 namespace vsgrasp::procman {

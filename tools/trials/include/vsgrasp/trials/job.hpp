@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/servo_control_t.hpp"
 #include "vsgrasp/servo_status_t.hpp"
 #include "vsgrasp/sim_control_t.hpp"

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-#include "vsgrasp/common/lcm_node.hpp"
+#include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/viewer/frame_pairing.hpp"
 
 namespace vsgrasp::viewer {

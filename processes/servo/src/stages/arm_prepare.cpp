@@ -1,0 +1,143 @@
+// ARM_PREPARE: from the end of stage 1 to the pre-grasp pose, on the nominal
+// model, in four phases:
+//   HeadToTaught  the head to the angles of the teach;
+//   Look          looks at the object averaged and latched (the open loop:
+//                 its one look), the taught offset's symmetric version chosen,
+//                 the pre-grasp and grasp poses checked for reach, waypoints set;
+//   Rise          the hand up to the pre-grasp height, short of the object;
+//   Across        across to the pre-grasp pose, hand open; ARM_SERVO once the
+//                 hand is TRACKING there (the open loop goes on at once).
+// The two waypoints keep the hand and its open fingers (they point forward,
+// 8-10 cm past the palm) from sweeping through the object.
+#include <algorithm>
+#include <cmath>
+
+#include "stages/motion.hpp"
+#include "stages/stage.hpp"
+#include "text.hpp"
+#include "vsgrasp/robot_model/inverse_kinematics.hpp"
+#include "vsgrasp/servo/stage_needs.hpp"
+
+namespace vsgrasp::servo::stages {
+
+namespace {
+
+using S = servo_status_t;
+
+// Look: one more look, and once there are enough, the plan (else nullopt and
+// *reach_error stays 0; a plan out of reach sets *reach_error instead).
+std::optional<GraspPlan> look_and_plan(const StageContext& c, ArmPrepareScratch& s, const GraspRun& run,
+                                       double* reach_error) {
+  const ServoConfig& k = c.config;
+  const RobotInput& robot = c.in.robot;
+  const bool one_look = c.open_loop() && run.wMo_look;
+  if (one_look) {
+    s.looks.assign(1, c.kin.bMt().inverse() * wMb(robot).inverse() * *run.wMo_look);
+  } else if (c.in.object.source_utime != s.last_look_utime) {
+    s.looks.push_back(c.kin.tMc(robot.head) * c.in.object.M);
+    s.last_look_utime = c.in.object.source_utime;
+  }
+  if (!one_look && static_cast<int>(s.looks.size()) < (k.latch_object ? k.open_loop_object_frames : 1))
+    return std::nullopt;
+  const vpHomogeneousMatrix tMo = vpHomogeneousMatrix::mean(s.looks);
+  GraspPlan plan;
+  // The latched object: stage 2 uses this look (the object is static; the
+  // head's later motion is carried by the nominal head model), not the
+  // tracker's later poses, which the approaching hand occludes and drags
+  // (ViSP's edges and KLT points lock onto the hand's outline).
+  plan.head_at_latch = robot.head;
+  plan.cMo_latched = c.kin.tMc(robot.head).inverse() * tMo;
+  const Eigen::Vector2d head_taught(c.offset.head_yaw, c.offset.head_pitch);
+  const vpHomogeneousMatrix tMh_taught = c.kin.tMc(head_taught) * c.offset.cMdBox * c.offset.oMh_star;
+  plan.oMh_star = closest_symmetric_offset(c.offset.oMh_star, c.offset.symmetry_order, tMo, tMh_taught);
+  // Reachability on the nominal model (IK from the taught arm posture when
+  // the file has it, first holding the taught yaw, then with the yaw nearly
+  // free: the hand's yaw about the vertical is not servoed with 5 DOF). The
+  // motion itself follows the Cartesian waypoints.
+  Eigen::VectorXd seed = Eigen::Map<const Eigen::VectorXd>(k.arm_ik_seed, 5);
+  if (c.offset.arm_taught.size() == 5)
+    for (Eigen::Index i = 0; i < 5; ++i) seed[i] = c.offset.arm_taught[static_cast<std::size_t>(i)];
+  auto reach_error_of = [&](const vpHomogeneousMatrix& target) {
+    IkOptions o;
+    o.weights = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(k.grasp_ik_weights);
+    const IkResult holding_yaw = solve_ik(c.kin.gripper(), to_eigen(target), seed, o);
+    o.weights[5] = k.control_rotation_z ? k.grasp_ik_weights[3] : k.grasp_ik_free_yaw_weight;
+    return solve_ik(c.kin.gripper(), to_eigen(target), holding_yaw.q, o).position_error;
+  };
+  plan.tMh_grasp = tMo * plan.oMh_star;
+  plan.tMh_pre = plan.tMh_grasp * tz(k.approach_height);
+  const double e_pre = reach_error_of(plan.tMh_pre), e_grasp = reach_error_of(plan.tMh_grasp);
+  if (e_pre > k.reach_tolerance || e_grasp > k.reach_tolerance) {
+    *reach_error = std::max(e_pre, e_grasp);
+    return std::nullopt;
+  }
+  // The rise via point: at the pre-grasp height, pulled back towards the torso.
+  plan.tMh_up = plan.tMh_pre;
+  const double r = std::hypot(plan.tMh_pre[0][3], plan.tMh_pre[1][3]);
+  const double back = std::min(k.approach_back, k.approach_back_max_fraction * r);
+  plan.tMh_up[0][3] -= back * plan.tMh_pre[0][3] / r;
+  plan.tMh_up[1][3] -= back * plan.tMh_pre[1][3] / r;
+  return plan;
+}
+
+}  // namespace
+
+StageStep arm_prepare(const StageContext& c, ArmPrepareScratch& s, GraspRun& run) {
+  const ServoConfig& k = c.config;
+  StageStep step;
+  const Eigen::Vector2d head_taught(c.offset.head_yaw, c.offset.head_pitch);
+  step.motion.head = head_to(c, head_taught);
+  switch (s.phase) {
+    case Phase::HeadToTaught:
+      if ((head_taught - c.in.robot.head).cwiseAbs().maxCoeff() < k.head_tolerance) s.phase = Phase::Look;
+      return step;
+    case Phase::Look: {
+      double reach_error = 0;
+      run.plan = look_and_plan(c, s, run, &reach_error);
+      if (reach_error > 0) {
+        step.next = Transition{S::STATE_FAILED, "grasp pose out of reach of the nominal model (IK " +
+                                                    fixed(reach_error * 1e3) + " mm)"};
+      } else if (run.plan) {
+        s.best_distance = INFINITY;
+        s.progress_utime = c.now;
+        s.phase = Phase::Rise;
+      }
+      return step;
+    }
+    case Phase::Rise: {
+      double dist = 0;
+      step.motion.arm = cartesian_move(c, run.plan->tMh_up, &dist);
+      step.motion.head = stage2_head(c, *run.plan);
+      // A via point: near enough, or no longer getting nearer (the arm's reach).
+      if (dist < s.best_distance - k.via_point_progress) {
+        s.best_distance = dist;
+        s.progress_utime = c.now;
+      }
+      if (dist < k.via_point_tolerance || static_cast<double>(c.now - s.progress_utime) * 1e-6 > k.via_point_stall_time)
+        s.phase = Phase::Across;
+      return step;
+    }
+    case Phase::Across:
+    default: break;
+  }
+  double dist = 0;
+  step.motion.arm = cartesian_move(c, run.plan->tMh_pre, &dist);
+  step.motion.head = stage2_head(c, *run.plan);
+  if (dist >= k.cartesian_tolerance) return step;
+  step.motion.arm.setZero();
+  if (c.open_loop()) {
+    step.next = Transition{S::STATE_ARM_SERVO, "pre-grasp pose reached (open loop: down to the grasp pose of the one look)"};
+    return step;
+  }
+  const std::string hand = pose_problem(c.in.hand, "hand", c.now, k.stale_bound);
+  if (c.in.hand.tracking() && hand.empty()) {
+    step.next = Transition{S::STATE_ARM_SERVO, "pre-grasp pose reached, hand TRACKING"};
+    return step;
+  }
+  if (s.hand_wait_since == 0) s.hand_wait_since = c.now;
+  if (static_cast<double>(c.now - s.hand_wait_since) * 1e-6 > k.hand_wait_timeout)
+    step.next = Transition{S::STATE_FAILED, "hand not visible at the pre-grasp pose (" + hand + ")"};
+  return step;
+}
+
+}  // namespace vsgrasp::servo::stages

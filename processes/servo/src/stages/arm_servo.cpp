@@ -1,0 +1,94 @@
+// ARM_SERVO, stage 2 of the paper: eye-to-hand PBVS of the hand on the five
+// arm joints. Each image gives the error of the tracked hand in the desired
+// hand frame,
+//   h*Mh = (cMo oMh*)^-1 cMh,
+// cMo the object latched in ARM_PREPARE (carried into the moved camera by the
+// nominal head model), cMh the hand tracker's pose, oMh* the taught grasp.
+// The control law is ViSP's, in ArmPbvs (arm_pbvs.cpp):
+//   qdot = -lambda (L hVe eJe)^+ e,   e = (h*t_h, theta u),
+// with the adaptive gain and the joint-limit avoidance, then saturated with
+// its direction kept. First to approach_height above the grasp pose
+// (Approach), then straight down (Descent); GRASP when converged, settled, or
+// resting on the object's top.
+#include <cmath>
+
+#include "stages/motion.hpp"
+#include "stages/stage.hpp"
+#include "text.hpp"
+#include "vsgrasp/servo/joint_limit_avoidance.hpp"
+#include "vsgrasp/servo/velocity_saturation.hpp"
+
+namespace vsgrasp::servo::stages {
+
+namespace {
+std::string mm_deg(double t, double r) { return fixed(t * 1e3, 2) + " mm, " + fixed(r * 180 / M_PI, 2) + " deg"; }
+}  // namespace
+
+StageStep arm_servo(const StageContext& c, ArmServoScratch& s, const GraspPlan& plan, ArmPbvs& pbvs,
+                    TaskStatus& task, int& converged_cycles) {
+  using S = servo_status_t;
+  const ServoConfig& k = c.config;
+  const Eigen::VectorXd& q = c.in.robot.arm;
+  StageStep step;
+  step.motion.head = stage2_head(c, plan);
+
+  // The desired hand pose cMh* = cMo oMh*, raised by approach_height until the descent.
+  const double height = s.phase == Phase::Approach ? k.approach_height : 0.0;
+  const vpHomogeneousMatrix hsMh = ArmPbvs::hand_error(stage2_cMo(c, plan), plan.oMh_star * tz(height), c.in.hand.M);
+  const ArmPbvsOutput out = pbvs.compute(hsMh, q);
+  step.motion.arm = saturate_keep_direction(out.qdot, Eigen::VectorXd::Constant(5, k.arm_max_speed));
+
+  task.error = out.error;
+  task.gain = out.gain;
+  const double et = out.error.head<3>().norm();
+  const double er = k.control_rotation_z ? out.error.tail<3>().norm() : out.error.segment<2>(3).norm();
+  task.error_translation = et;
+  task.error_rotation = er;
+
+  const double margin = min_joint_limit_margin(q, c.kin.arm().lower(), c.kin.arm().upper());
+  if (margin < k.joint_danger_margin) {
+    step.motion.arm.setZero();
+    step.next = Transition{S::STATE_FAILED, "joint-limit danger: an arm joint is " + fixed(margin * 180 / M_PI, 2) +
+                                                " deg from its limit"};
+    return step;
+  }
+  if (s.phase == Phase::Approach) {
+    if (et < k.approach_tolerance) {
+      s.phase = Phase::Descent;
+      s.descent_since = c.now;
+      s.best_error = INFINITY;
+      s.progress_utime = c.now;
+    }
+    return step;
+  }
+
+  // Contact: the palm resting on the object's top stops the descent short of
+  // a target that the trackers place a few mm low. The hand is then where the
+  // grasp needs it: no progress for stall_time, above the target (h* z > 0),
+  // within stall_translation.
+  if (et < s.best_error - k.descent_progress) {
+    s.best_error = et;
+    s.progress_utime = c.now;
+  }
+  const bool blocked = static_cast<double>(c.now - s.progress_utime) * 1e-6 > k.stall_time &&
+                       et < k.stall_translation && out.error[2] > 0 && er < k.settle_rotation;
+  if (blocked) {
+    step.motion.arm.setZero();
+    step.next = Transition{S::STATE_GRASP, "stage 2 blocked on the object's top: " + mm_deg(et, er)};
+    return step;
+  }
+  const bool tight = et < k.arm_tolerance_translation && er < k.arm_tolerance_rotation;
+  const bool settled = static_cast<double>(c.now - s.descent_since) * 1e-6 > k.settle_time &&
+                       et < k.settle_translation && er < k.settle_rotation;
+  if (!tight && !settled) {
+    converged_cycles = 0;
+    return step;
+  }
+  if (++converged_cycles >= k.arm_converged_cycles) {
+    step.motion.arm.setZero();
+    step.next = Transition{S::STATE_GRASP, std::string(tight ? "stage 2 converged: " : "stage 2 settled: ") + mm_deg(et, er)};
+  }
+  return step;
+}
+
+}  // namespace vsgrasp::servo::stages
