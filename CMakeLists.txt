@@ -14,6 +14,8 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # with VSGRASP_SANITIZE=ON, `./vsgrasp bench fuzz` build-fuzz/ with VSGRASP_FUZZ=ON
 # (libFuzzer targets in fuzz/, the libraries they use instrumented for coverage).
 option(VSGRASP_SANITIZE "AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+# The tests (tests/, GoogleTest): OFF builds without GoogleTest.
+option(VSGRASP_BUILD_TESTS "the tests (needs GoogleTest)" ON)
 option(VSGRASP_FUZZ "libFuzzer targets in fuzz/ (clang; implies the sanitizers)" OFF)
 set(VSGRASP_TEST_TIMEOUT_FACTOR 1 CACHE STRING "Multiplier of every ctest time-out (sanitized code is slower)")
 if(VSGRASP_SANITIZE OR VSGRASP_FUZZ)
@@ -47,17 +49,52 @@ find_package(VISP 3.5 REQUIRED COMPONENTS visp_core visp_vision visp_blob visp_m
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# The JSON the tools and benchmarks write, and their formatted figures.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
-find_package(GTest REQUIRED)
+if(VSGRASP_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+endif()
 
-enable_testing()
+# The Java jars of the LCM types (lcm-spy decodes vsgrasp's channels with them):
+# ON by default when a JDK and lcm.jar (liblcm-java) are found. OFF: no jar, no
+# `./vsgrasp spy`, no test of the jar.
+find_package(Java 11 QUIET COMPONENTS Development)
+execute_process(COMMAND ${PKG_CONFIG_EXECUTABLE} --variable=classpath lcm-java
+                OUTPUT_VARIABLE _lcm_jar OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _lcm_java_rc ERROR_QUIET)
+if(Java_FOUND AND _lcm_java_rc EQUAL 0 AND EXISTS "${_lcm_jar}")
+  set(_java_default ON)
+else()
+  set(_java_default OFF)
+endif()
+option(VSGRASP_BUILD_JAVA "the LCM types' Java jars (needs a JDK 11+ and lcm.jar)" ${_java_default})
+if(VSGRASP_BUILD_JAVA)
+  find_package(Java 11 REQUIRED COMPONENTS Development)
+  if(NOT _lcm_java_rc EQUAL 0 OR NOT EXISTS "${_lcm_jar}")
+    message(FATAL_ERROR "lcm.jar not found through 'pkg-config --variable=classpath lcm-java' (install liblcm-java)")
+  endif()
+  set(LCM_JAR ${_lcm_jar} CACHE INTERNAL "lcm.jar")
+elseif(NOT _java_default)
+  message(STATUS "vsgrasp: no JDK 11+ or no lcm.jar (liblcm-java): no Java jars of the LCM types, no lcm-spy")
+endif()
 
 add_subdirectory(lcmtypes)
 add_subdirectory(common)
 add_subdirectory(sim)
 add_subdirectory(processes)
 add_subdirectory(tools)
-add_subdirectory(tests)
+if(VSGRASP_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
 if(VSGRASP_FUZZ)
+  if(NOT VSGRASP_BUILD_TESTS)  # the fuzz targets' checks, otherwise added by tests/
+    add_subdirectory(fuzz/checks ${CMAKE_BINARY_DIR}/fuzz_checks)
+  endif()
   add_subdirectory(fuzz)
 endif()
+
+# cmake --install, the package config (find_package(vsgrasp)), vsgrasp::* aliases,
+# and where the build tree's programs find their data (vsgrasp-data-paths.txt).
+include(cmake/install.cmake)

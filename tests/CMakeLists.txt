@@ -5,14 +5,16 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(vsgrasp_test_support STATIC support/test_support.cpp)
 target_include_directories(vsgrasp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vsgrasp_test_support PUBLIC vsgrasp_process)
 target_compile_definitions(vsgrasp_test_support PRIVATE
   VSGRASP_BINARY_DIR="${CMAKE_BINARY_DIR}" VSGRASP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-# vsgrasp_add_test(NAME SOURCES... [LIBS ...]): one gtest binary, each TEST a ctest test.
+# vsgrasp_add_test(NAME SOURCES... [LIBS ...] [LABEL label]): one gtest binary, each
+# TEST a ctest test (LABEL: ctest -L / -LE filter them).
 function(vsgrasp_add_test name)
   # SERIAL: the test needs the host's loopback to itself (ctest RUN_SERIAL): UDP
   # on loopback drops datagrams when other tests flood it, whatever the buffers.
-  cmake_parse_arguments(T "SERIAL" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "TIMEOUT;LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   # Every test may talk LCM (vsgrasp_lcm: no ViSP, OpenCV or Bullet); the rest comes from LIBS.
   target_link_libraries(${name} PRIVATE vsgrasp_test_support vsgrasp_lcm vsgrasp_lcmtypes GTest::gtest_main ${T_LIBS})
@@ -22,16 +24,21 @@ function(vsgrasp_add_test name)
   endif()
   # VSGRASP_TEST_TIMEOUT_FACTOR (top CMakeLists.txt) stretches it for sanitized builds.
   math(EXPR T_TIMEOUT "${T_TIMEOUT} * ${VSGRASP_TEST_TIMEOUT_FACTOR}")
+  set(_props TIMEOUT ${T_TIMEOUT})
   if(T_SERIAL)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT} RUN_SERIAL TRUE)
-  else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT})
+    list(APPEND _props RUN_SERIAL TRUE)
   endif()
+  if(T_LABEL)
+    list(APPEND _props LABELS ${T_LABEL})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${_props})
 endfunction()
 
 vsgrasp_add_test(test_lcmtypes SOURCES test_lcmtypes.cpp)
 vsgrasp_add_test(test_lcm_node SOURCES test_lcm_node.cpp)
 vsgrasp_add_test(test_private_lcm_url SOURCES test_private_lcm_url.cpp)
+vsgrasp_add_test(test_child_process SOURCES test_child_process.cpp LIBS vsgrasp_process)
+vsgrasp_add_test(test_report_figures SOURCES test_report_figures.cpp LIBS vsgrasp_report)
 vsgrasp_add_test(test_checked_decode SOURCES test_checked_decode.cpp LIBS bot_procman_lcmtypes)
 vsgrasp_add_test(test_hostile_messages SERIAL SOURCES test_hostile_messages.cpp
   LIBS vsgrasp_hostile vsgrasp_servo vsgrasp_sim_scenario TIMEOUT 300)
@@ -46,21 +53,24 @@ target_link_libraries(vsgrasp-test-lcm-peer PRIVATE vsgrasp_lcm vsgrasp_lcmtypes
 vsgrasp_add_test(test_two_process SERIAL SOURCES test_two_process.cpp)
 add_dependencies(test_two_process vsgrasp-test-lcm-peer)
 
-# Java: a small subscriber compiled against lcm.jar and the generated jar.
-set(_jdir ${CMAKE_CURRENT_BINARY_DIR}/java)
-add_custom_command(
-  OUTPUT ${_jdir}/DecodeCheck.class
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${_jdir}
-  COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -cp ${LCM_JAR}:${VSGRASP_JAR} -d ${_jdir}
-          ${CMAKE_CURRENT_SOURCE_DIR}/java/DecodeCheck.java
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/java/DecodeCheck.java ${VSGRASP_JAR} vsgrasp_lcmtypes_jar
-  VERBATIM)
-add_custom_target(vsgrasp_test_java ALL DEPENDS ${_jdir}/DecodeCheck.class)
-vsgrasp_add_test(test_java_jar SOURCES test_java_jar.cpp)
-add_dependencies(test_java_jar vsgrasp_test_java)
-target_compile_definitions(test_java_jar PRIVATE
-  VSGRASP_JAVA="${Java_JAVA_EXECUTABLE}" VSGRASP_LCM_JAR="${LCM_JAR}"
-  VSGRASP_TYPES_JAR="${VSGRASP_JAR}" VSGRASP_TEST_JAVA_DIR="${_jdir}")
+# Java (only when the jars are built, VSGRASP_BUILD_JAVA): a small subscriber
+# compiled against lcm.jar and the generated jar.
+if(VSGRASP_BUILD_JAVA)
+  set(_jdir ${CMAKE_CURRENT_BINARY_DIR}/java)
+  add_custom_command(
+    OUTPUT ${_jdir}/DecodeCheck.class
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${_jdir}
+    COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -cp ${LCM_JAR}:${VSGRASP_JAR} -d ${_jdir}
+            ${CMAKE_CURRENT_SOURCE_DIR}/java/DecodeCheck.java
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/java/DecodeCheck.java ${VSGRASP_JAR} vsgrasp_lcmtypes_jar
+    VERBATIM)
+  add_custom_target(vsgrasp_test_java ALL DEPENDS ${_jdir}/DecodeCheck.class)
+  vsgrasp_add_test(test_java_jar SOURCES test_java_jar.cpp)
+  add_dependencies(test_java_jar vsgrasp_test_java)
+  target_compile_definitions(test_java_jar PRIVATE
+    VSGRASP_JAVA="${Java_JAVA_EXECUTABLE}" VSGRASP_LCM_JAR="${LCM_JAR}"
+    VSGRASP_TYPES_JAR="${VSGRASP_JAR}" VSGRASP_TEST_JAVA_DIR="${_jdir}")
+endif()
 
 vsgrasp_add_test(test_robot_model SOURCES test_robot_model.cpp LIBS vsgrasp_robot_model)
 vsgrasp_add_test(test_sim_physics SOURCES test_sim_physics.cpp LIBS vsgrasp_sim_physics TIMEOUT 300)
@@ -97,9 +107,10 @@ vsgrasp_add_test(test_servo_pairing SOURCES test_servo_pairing.cpp LIBS vsgrasp_
 vsgrasp_add_test(test_servo_visp SOURCES test_servo_visp.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
 vsgrasp_add_test(test_trials SOURCES test_trials.cpp LIBS vsgrasp_trials nlohmann_json::nlohmann_json TIMEOUT 180)
 add_dependencies(test_trials vsgrasp-trials vsgrasp-sim vsgrasp-hand-tracker vsgrasp-object-tracker vsgrasp-servo)
-vsgrasp_add_test(test_lcm_relay SOURCES test_lcm_relay.cpp LIBS vsgrasp_lcm_relay TIMEOUT 120)
+vsgrasp_add_test(test_lcm_relay SOURCES test_lcm_relay.cpp LIBS vsgrasp_lcm_relay nlohmann_json::nlohmann_json TIMEOUT 120)
 add_dependencies(test_lcm_relay vsgrasp-lcm-relay)
-vsgrasp_add_test(test_fault_measures SOURCES test_fault_measures.cpp LIBS vsgrasp_trials vsgrasp_sim_app TIMEOUT 240)
+vsgrasp_add_test(test_fault_measures SOURCES test_fault_measures.cpp LIBS vsgrasp_trials vsgrasp_sim_app
+  nlohmann_json::nlohmann_json TIMEOUT 240)
 add_dependencies(test_fault_measures vsgrasp-trials vsgrasp-network-faults vsgrasp-lcm-relay vsgrasp-sim vsgrasp-servo vsgrasp-hand-tracker
                  vsgrasp-object-tracker)
 vsgrasp_add_test(test_replay SOURCES test_replay.cpp LIBS vsgrasp_sim_scenario vsgrasp_robot_model vsgrasp_vision TIMEOUT 240)
@@ -121,5 +132,18 @@ vsgrasp_add_test(test_two_hosts SOURCES test_two_hosts.cpp LIBS vsgrasp_netns_pa
 add_dependencies(test_two_hosts vsgrasp-test-lcm-peer vsgrasp-procman vsgrasp-sim vsgrasp-hand-tracker
   vsgrasp-object-tracker vsgrasp-servo vsgrasp-grasp)
 # Process faults: the watchdog in robot time, kill -9 of the servo mid-grasp under procman.
-vsgrasp_add_test(test_process_faults SOURCES test_process_faults.cpp LIBS vsgrasp_fault_campaign vsgrasp_trials TIMEOUT 600)
+vsgrasp_add_test(test_process_faults SOURCES test_process_faults.cpp LIBS vsgrasp_fault_campaign vsgrasp_trials
+  nlohmann_json::nlohmann_json TIMEOUT 600)
 add_dependencies(test_process_faults vsgrasp-fault-campaign)
+# Where programs find their data (vsgrasp/base/data_paths.hpp), in the build tree.
+vsgrasp_add_test(test_data_paths SOURCES test_data_paths.cpp LIBS vsgrasp_base)
+# cmake --install into a temporary prefix, a project outside the tree built against
+# the installed package, and installed programs run from outside the tree (about a
+# minute; label "install": ctest -L install, or -LE install to leave it out).
+vsgrasp_add_test(test_installed_package SOURCES test_installed_package.cpp LABEL install TIMEOUT 600)
+target_compile_definitions(test_installed_package PRIVATE
+  VSGRASP_CMAKE="${CMAKE_COMMAND}" VSGRASP_GENERATOR="${CMAKE_GENERATOR}"
+  VSGRASP_CXX_COMPILER="${CMAKE_CXX_COMPILER}" VSGRASP_C_COMPILER="${CMAKE_C_COMPILER}"
+  VSGRASP_CONSUMER_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/data/consumer"
+  VSGRASP_CONSUMER_FLAGS="$<$<OR:$<BOOL:${VSGRASP_SANITIZE}>,$<BOOL:${VSGRASP_FUZZ}>>:-fsanitize=address,undefined>"
+  VSGRASP_JARS_BUILT=$<BOOL:${VSGRASP_BUILD_JAVA}>)

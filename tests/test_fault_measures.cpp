@@ -4,6 +4,7 @@
 // trials.csv, and one faulted trial (5% loss through vsgrasp-lcm-relay, the
 // simulator in real time) end to end.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <chrono>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "support/test_support.hpp"
+#include "vsgrasp/process/shell_quote.hpp"
 #include "vsgrasp/sim_app/command_gate.hpp"
 #include "vsgrasp/sim_app/simulator.hpp"
 #include "vsgrasp/trials/csv_reader.hpp"
@@ -216,9 +218,14 @@ TEST(FaultCampaign, TableFromTrialsCsv) {
   EXPECT_NE(md.find("vsgrasp-network-faults --trials 10"), std::string::npos);
   std::ostringstream js;
   write_fault_table_json(js, {c}, p, "cmd", 600);
-  EXPECT_NE(js.str().find("\"stale_commands\": 2"), std::string::npos) << js.str();
+  nlohmann::json fj;
+  ASSERT_NO_THROW(fj = nlohmann::json::parse(js.str())) << js.str();
+  ASSERT_EQ(fj.at("conditions").size(), 1u);
+  EXPECT_EQ(fj.at("conditions")[0].at("stale_commands"), 2) << js.str();
+  EXPECT_NEAR(fj.at("conditions")[0].at("image_loss").get<double>(), 0.05, 1e-12);
+  EXPECT_EQ(fj.at("command"), "cmd");
   const auto argv = condition_trials_argv("/bin/vsgrasp-trials", conditions[4], p, "/tmp/x");
-  const std::string joined = join_command(argv);
+  const std::string joined = process::join_command(argv);
   EXPECT_NE(joined.find("--relay --fault 'CAMERA_BOTTOM*:delay=0.15' --fault '*_COMMAND:delay=0.15'"),
             std::string::npos)
       << joined;
@@ -248,7 +255,7 @@ TEST(FaultOptions, FaultImpliesRelayAndRealtime) {
   net.link.seed = 9;
   const auto cmds = job_process_commands(test::binary_path(""), job_lcm_url(0, 1234), nullptr, net);
   ASSERT_GE(cmds.size(), 2u);
-  const std::string sim = join_command(cmds[0].argv), relay = join_command(cmds[1].argv);
+  const std::string sim = process::join_command(cmds[0].argv), relay = process::join_command(cmds[1].argv);
   EXPECT_NE(sim.find("--realtime --lcm-url '" + net.robot_url + "'"), std::string::npos) << sim;
   EXPECT_NE(relay.find("--robot-url '" + net.robot_url + "' --computer-url '" + job_lcm_url(0, 1234) + "'"),
             std::string::npos)
@@ -300,8 +307,10 @@ TEST(FaultedTrialProcess, FivePercentLossEndToEnd) {
   std::ifstream summary(out / "summary.json");
   std::stringstream ss;
   ss << summary.rdbuf();
-  EXPECT_NE(ss.str().find("\"faults\": [\"CAMERA_BOTTOM*:drop=0.05\", \"*_COMMAND:drop=0.05\"]"), std::string::npos)
+  nlohmann::json sj;
+  ASSERT_NO_THROW(sj = nlohmann::json::parse(ss.str())) << ss.str();
+  EXPECT_EQ(sj.at("configuration").at("faults"), nlohmann::json({"CAMERA_BOTTOM*:drop=0.05", "*_COMMAND:drop=0.05"}))
       << ss.str();
-  EXPECT_NE(ss.str().find("\"simulator\": \"realtime\""), std::string::npos);
+  EXPECT_EQ(sj.at("configuration").at("simulator"), "realtime");
   fs::remove_all(out);
 }

@@ -145,14 +145,109 @@ TEST(HandTracker, BadInputsGiveLostWithAReason) {
   EXPECT_EQ(m.status, tracked_pose_t::STATUS_LOST);
   EXPECT_NE(m.reason.find("3 of 4"), std::string::npos) << m.reason;
 
-  // A plate whose layout is not the one the tracker knows: no consistent pose.
+  // A plate whose layout is not the one the tracker knows: no consistent
+  // pose, and already the detector's layout fit says so.
   HandPlateLayout other = layout();
   other.centres[3] = Eigen::Vector2d(-0.004, -0.017);
   HandTracker wrong(other);
   wrong.set_camera(pinhole());
   m = wrong.process(img, 5);
   EXPECT_EQ(m.status, tracked_pose_t::STATUS_LOST);
-  EXPECT_NE(m.reason.find("reprojection"), std::string::npos) << m.reason;
+  EXPECT_NE(m.reason.find("fit the layout"), std::string::npos) << m.reason;
+}
+
+namespace {
+// How many of the plate's roundels (true centres `truth`) a set of roundels
+// has, each within 1 px.
+int plate_roundels_in(const std::vector<Roundel>& found, const std::vector<cv::Point2d>& truth) {
+  int n = 0;
+  for (const auto& c : truth) {
+    bool hit = false;
+    for (const auto& r : found) hit = hit || std::hypot(r.u - c.x, r.v - c.y) < 1.0;
+    n += hit;
+  }
+  return n;
+}
+// The single-threshold detector as the tracker used it before the plate
+// search: its threshold (a fresh one's after a loss), then Otsu's if fewer
+// than 4 rings passed.
+std::vector<Roundel> single_threshold_detector(const cv::Mat& img) {
+  RoundelParams p;
+  p.inner_to_outer = layout().inner_diameter / layout().outer_diameter;
+  RoundelDetector det(p);
+  return det.detect(img, 4);
+}
+}  // namespace
+
+TEST(HandTracker, FindsADimPlateWhenClutterRingsFillTheCountAtTheThresholdItHas) {
+  // The first cause of the single-frame misses on the robustness benchmark
+  // (docs/reliability.md): after a loss the detector's threshold is a guess;
+  // in a dim frame it shows no plate roundel but shows rings of the clutter,
+  // 4 or more of them, so a count of 4 looked like success and no other
+  // threshold was tried.
+  const vpHomogeneousMatrix cMm = plate_facing(-0.05, 0.02, 0.5, 0.35, 0.7);
+  cv::Mat img = render_plate(layout(), cMm, SynthCamera(), "roundel", 170);
+  // Rings on the light background, away from the plate: dark ring, light disc.
+  for (int k = 0; k < 6; ++k) {
+    const cv::Point c(420 + 40 * (k % 3), 90 + 200 * (k / 3));
+    cv::ellipse(img, c, cv::Size(9 + k, 7 + k / 2), 20.0 * k, 0, 360, cv::Scalar(30), cv::FILLED, cv::LINE_AA);
+    cv::ellipse(img, c, cv::Size(4 + k / 2, 3 + k / 4), 20.0 * k, 0, 360, cv::Scalar(250), cv::FILLED, cv::LINE_AA);
+  }
+  // The plate dim, as under a third of the exposure (the clutter is lit).
+  const auto truth = projected_centres(cMm);
+  cv::Mat dim;
+  img.convertTo(dim, CV_8U, 0.33, 4);
+  const cv::Rect plate = cv::boundingRect(std::vector<cv::Point2f>(truth.begin(), truth.end()));
+  const cv::Rect around(plate.x - 40, plate.y - 40, plate.width + 80, plate.height + 80);
+  dim(around).copyTo(img(around));
+  cv::GaussianBlur(img, img, cv::Size(0, 0), 0.6);
+
+  const auto before = single_threshold_detector(img);
+  EXPECT_GE(before.size(), 4u) << "the case this test guards: clutter fills the count";
+  EXPECT_EQ(plate_roundels_in(before, truth), 0) << "the case this test guards: no plate roundel at that threshold";
+
+  HandTracker tr(layout());
+  tr.set_camera(pinhole());
+  const tracked_pose_t m = tr.process(img, 1);
+  const auto& det = static_cast<const RoundelPlateDetector&>(tr.detector());
+  std::printf("dim plate among clutter rings: %s after %d passes (%s)\n", m.status == tracked_pose_t::STATUS_TRACKING ? "TRACKING" : m.reason.c_str(),
+              det.passes(), det.found_by().c_str());
+  ASSERT_EQ(m.status, tracked_pose_t::STATUS_TRACKING) << m.reason;
+  EXPECT_GT(det.passes(), 1);
+  EXPECT_LT(translation_distance(cMh_of(m), true_cMh(cMm)), 0.002);
+  EXPECT_LT(rotation_distance(cMh_of(m), true_cMh(cMm)), 1.0 * M_PI / 180);
+}
+
+TEST(HandTracker, FindsTheFourthRoundelWhenBlurHidesItAtTheThresholdOfTheOthers) {
+  // The second cause ("3 of 4 roundels found"): one roundel smaller or more
+  // blurred than the others, its white disc greyed, so that the threshold
+  // that shows the other three makes it a filled blob. Here one roundel is
+  // defocused on its own (Gaussian, 2.4 px): no threshold of a step of 8
+  // grey levels shows it; the window the layout predicts from the other
+  // three, at that window's own threshold, does.
+  const vpHomogeneousMatrix cMm = plate_facing(0.03, -0.02, 0.5, 0.9, -0.3);
+  cv::Mat img = render_plate(layout(), cMm, SynthCamera());
+  const auto truth = projected_centres(cMm);
+  const double r = 617.42 * layout().outer_diameter / 2 / 0.5;  // outer radius, px
+  const cv::Rect patch(static_cast<int>(truth[1].x - 2 * r), static_cast<int>(truth[1].y - 2 * r), static_cast<int>(4 * r),
+                       static_cast<int>(4 * r));
+  cv::Mat blurred;
+  cv::GaussianBlur(img(patch), blurred, cv::Size(0, 0), 2.4);
+  blurred.copyTo(img(patch));
+
+  const auto before = single_threshold_detector(img);
+  std::printf("single threshold: %zu roundels, %d of the plate's\n", before.size(), plate_roundels_in(before, truth));
+  EXPECT_EQ(plate_roundels_in(before, truth), 3) << "the case this test guards: 3 of 4";
+
+  HandTracker tr(layout());
+  tr.set_camera(pinhole());
+  const tracked_pose_t m = tr.process(img, 1);
+  const auto& det = static_cast<const RoundelPlateDetector&>(tr.detector());
+  std::printf("one roundel defocused: %s after %d passes (%s)\n", m.status == tracked_pose_t::STATUS_TRACKING ? "TRACKING" : m.reason.c_str(),
+              det.passes(), det.found_by().c_str());
+  ASSERT_EQ(m.status, tracked_pose_t::STATUS_TRACKING) << m.reason;
+  EXPECT_LT(translation_distance(cMh_of(m), true_cMh(cMm)), 0.003);
+  EXPECT_LT(rotation_distance(cMh_of(m), true_cMh(cMm)), 1.5 * M_PI / 180);
 }
 
 TEST(HandTracker, QrAndDot2BaselinesFindAnEasyPlate) {

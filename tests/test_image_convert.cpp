@@ -136,8 +136,14 @@ TEST(ImageConvert, VispImagesBothWays) {
   to_vp(bgr, rgba);
   ASSERT_EQ(rgba.getWidth(), 40u);
   ASSERT_EQ(rgba.getHeight(), 30u);
-  EXPECT_EQ(rgba[3][4].R, src.at<cv::Vec3b>(3, 4)[2]);
-  EXPECT_EQ(rgba[3][4].B, src.at<cv::Vec3b>(3, 4)[0]);
+  int wrong = 0;  // every pixel: BGR in the Mat, RGB and an opaque alpha in the vpImage
+  for (int r = 0; r < src.rows; ++r)
+    for (int c = 0; c < src.cols; ++c) {
+      const cv::Vec3b p = src.at<cv::Vec3b>(r, c);
+      const vpRGBa q = rgba[static_cast<unsigned>(r)][static_cast<unsigned>(c)];
+      wrong += q.R != p[2] || q.G != p[1] || q.B != p[0] || q.A != vpRGBa::alpha_default;
+    }
+  EXPECT_EQ(wrong, 0);
   for (int32_t fmt : std::vector<int32_t>{image_t::PIXEL_FORMAT_RGB, image_t::PIXEL_FORMAT_BGR}) {
     const image_t back = from_vp(rgba, fmt, 0);
     EXPECT_EQ(max_abs_diff(to_mat(back), src), 0);

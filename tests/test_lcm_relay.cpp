@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstring>
 #include <lcm/lcm-cpp.hpp>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
@@ -221,7 +222,14 @@ TEST(Relay, DropsDuplicatesAndCountsWithoutLoopingBack) {
   EXPECT_EQ(relay.stats().ignored, static_cast<uint64_t>(n) + cam.sent + arm.sent);
   std::ostringstream js;
   relay.stats().write_json(js, 1.0);
-  EXPECT_NE(js.str().find("\"CAMERA_BOTTOM\": {\"received\": 4000"), std::string::npos) << js.str();
+  nlohmann::json j;
+  ASSERT_NO_THROW(j = nlohmann::json::parse(js.str())) << js.str();
+  const auto& up = j.at("directions").at("robot_to_computer");
+  EXPECT_EQ(up.at("channels").at("CAMERA_BOTTOM").at("received"), n) << js.str();
+  EXPECT_EQ(up.at("channels").at("CAMERA_BOTTOM").at("dropped"), cam.dropped);
+  EXPECT_EQ(up.at("total").at("sent"), cam.sent);
+  EXPECT_EQ(j.at("directions").at("computer_to_robot").at("channels").at("ARM_COMMAND").at("duplicated"), arm.duplicated);
+  EXPECT_EQ(j.at("ignored"), relay.stats().ignored);
   EXPECT_NE(relay.stats().line(0, 0).find("computer->robot"), std::string::npos);
 }
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "support/test_support.hpp"
@@ -16,17 +17,25 @@ using namespace std::chrono_literals;
 namespace {
 const std::string kMbt = "/usr/share/visp-images-data/ViSP-images/mbt";
 
-std::vector<std::vector<std::string>> read_csv(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
+// The rows of the offline CSV, each field by its header's name.
+std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
+  auto split = [](const std::string& line) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     std::string x;
     while (std::getline(ss, x, ',')) f.push_back(x);
-    rows.push_back(f);
+    return f;
+  };
+  std::ifstream in(path);
+  std::vector<std::map<std::string, std::string>> rows;
+  std::string line;
+  std::getline(in, line);
+  const auto header = split(line);
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size(); ++i) row[header[i]] = i < f.size() ? f[i] : "";
+    rows.push_back(row);
   }
   return rows;
 }
@@ -40,28 +49,30 @@ TEST(ObjectTracker, TracksTheWholeVispCubeSequenceWithEdgesAndKlt) {
   const auto rows = read_csv(csv);
   ASSERT_EQ(rows.size(), 218u);  // image0000 .. image0217
   double worst_pe = 0, worst_step = 0, worst_rot = 0;
+  auto num = [&](std::size_t i, const char* column) { return std::stod(rows[i].at(column)); };
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    ASSERT_GE(rows[i].size(), 14u);
-    EXPECT_EQ(rows[i][2], "TRACKING") << "frame " << i << ": " << rows[i][3];
+    EXPECT_EQ(rows[i].at("status"), "TRACKING") << "frame " << i << ": " << rows[i].at("reason");
     // ViSP's projection error: the mean angle between the model's projected
     // edges and the image gradient under them. Tracked edges stay near 10
     // deg on this sequence; a tracker that slid off the cube goes past 30.
-    const double pe = std::stod(rows[i][4]);
+    const double pe = num(i, "projection_error_deg");
     worst_pe = std::max(worst_pe, pe);
     EXPECT_LT(pe, 20.0) << "frame " << i;
-    EXPECT_GT(std::stoi(rows[i][5]), 30) << "edge features, frame " << i;
-    EXPECT_GT(std::stoi(rows[i][6]), 30) << "KLT features, frame " << i;
+    EXPECT_GT(std::stoi(rows[i].at("edge_features")), 30) << "edge features, frame " << i;
+    EXPECT_GT(std::stoi(rows[i].at("klt_features")), 30) << "KLT features, frame " << i;
+    double q2 = 0;
+    for (const char* q : {"qw", "qx", "qy", "qz"}) q2 += num(i, q) * num(i, q);
+    EXPECT_NEAR(q2, 1.0, 1e-6) << "a unit quaternion, frame " << i;
     if (i > 0) {
       // The hand-held camera moves under 7 mm and 4 deg a frame here: a jump is a failure.
-      double dt = 0, dr = 0;
-      for (int k = 0; k < 3; ++k) {
-        dt += std::pow(std::stod(rows[i][7 + k]) - std::stod(rows[i - 1][7 + k]), 2);
-        dr += std::pow(std::stod(rows[i][10 + k]) - std::stod(rows[i - 1][10 + k]), 2);
-      }
+      double dt = 0, dot = 0;
+      for (const char* t : {"tx", "ty", "tz"}) dt += std::pow(num(i, t) - num(i - 1, t), 2);
+      for (const char* q : {"qw", "qx", "qy", "qz"}) dot += num(i, q) * num(i - 1, q);
+      const double dr = 2 * std::acos(std::min(1.0, std::abs(dot)));  // the rotation between the two poses
       worst_step = std::max(worst_step, std::sqrt(dt));
-      worst_rot = std::max(worst_rot, std::sqrt(dr));
+      worst_rot = std::max(worst_rot, dr);
       EXPECT_LT(std::sqrt(dt), 0.015) << "frame " << i;
-      EXPECT_LT(std::sqrt(dr), 6 * M_PI / 180) << "frame " << i;
+      EXPECT_LT(dr, 6 * M_PI / 180) << "frame " << i;
     }
   }
   std::printf("ViSP cube sequence: 218/218 tracked, worst projection error %.1f deg, largest step %.1f mm, %.1f deg\n",

@@ -159,9 +159,9 @@ TEST(PlateAmbiguity, ConfusableMarkerOrderingIsLostWithItsReason) {
 
 TEST(PlateAmbiguity, SequenceKeepsTheRightBranchThroughLowTilt) {
   // The hand turns at 15 deg/s so that its normal passes 1.5 deg from the
-  // line of sight, at 0.58 m with 3 px of motion blur, 15 fps: continuity
-  // with the last pose keeps the right branch where a single frame could
-  // not tell.
+  // line of sight, at 0.6 m (the far end of the working range) with 4 px of
+  // motion blur and noise of 5 grey levels, 15 fps: continuity with the
+  // last pose keeps the right branch where a single frame could not tell.
   HandTracker tr(layout());
   tr.set_camera(camera());
   int tracking = 0, wrong_frames = 0, decided_by_history = 0;
@@ -170,9 +170,9 @@ TEST(PlateAmbiguity, SequenceKeepsTheRightBranchThroughLowTilt) {
     const double t = (f - frames / 2) / 15.0;
     const Eigen::Vector2d tau = 1.5 * kDeg * Eigen::Vector2d(0, 1) + t * 15 * kDeg * Eigen::Vector2d(1, 0);
     const vpHomogeneousMatrix cMm =
-        bench::plate_pose_on_ray(renderer(), 320 + 2 * f, 240, 0.58, tau.norm(), std::atan2(tau.y(), tau.x()), 0.3 + 0.01 * f);
-    bench::PlateAppearance a = plain(500 + static_cast<uint64_t>(f), 4.0);
-    a.motion_px = 3;
+        bench::plate_pose_on_ray(renderer(), 320 + 2 * f, 240, 0.60, tau.norm(), std::atan2(tau.y(), tau.x()), 0.3 + 0.01 * f);
+    bench::PlateAppearance a = plain(500 + static_cast<uint64_t>(f), 5.0);
+    a.motion_px = 4;
     a.motion_angle = 0.5;
     const cv::Mat img = renderer().render(cMm, a);
     HandTracker single(layout());  // the same frame without history

@@ -4,12 +4,14 @@
 // resuming (stage 1) or failing fast (stage 2) instead of waiting out its
 // time-out.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 
 #include "support/test_support.hpp"
 #include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/base_command_t.hpp"
+#include "vsgrasp/fault_campaign/fault_report.hpp"
 #include "vsgrasp/fault_campaign/fault_trial.hpp"
 #include "vsgrasp/image_t.hpp"
 #include "vsgrasp/joint_command_t.hpp"
@@ -201,4 +203,47 @@ TEST(ProcessFaults, ServoKilledInArmServoFailsTheGraspFast) {
   if (r.moving_at_kill) EXPECT_GE(r.still_after_kill_ms, 0) << "the robot stopped";
   std::printf("servo killed in ARM_SERVO: respawn %.2f s, client failed %.1f s after the kill: %s\n", r.respawn_s,
               r.client_exit_after_kill_s, r.outcome.c_str());
+}
+
+// The campaign's report of one trial: -1 (not measured) as null and "never",
+// figures at their stated precision, '|' kept out of the table's cells.
+TEST(FaultReport, JsonAndTableOfOneTrial) {
+  fault_campaign::FaultTrialResult r;
+  r.config.process = "servo";
+  r.config.stage = "ARM_SERVO";
+  r.config.seed = 7;
+  r.killed = true;
+  r.respawned = true;
+  r.respawn_s = 0.41234;
+  r.back_on_bus_s = 0.9;
+  r.moving_at_kill = true;
+  r.still_after_command_ms = 212.26;
+  r.watchdog_stops = 1;
+  r.recovery = "resumed";
+  r.recovery_s = 3.333;
+  r.client_exit = 0;
+  r.success = true;
+  r.outcome = "grasped | held";
+  nlohmann::json j;
+  ASSERT_NO_THROW(j = nlohmann::json::parse(fault_campaign::to_json({r}, "vsgrasp-fault-campaign 'a b'", 61.26)));
+  EXPECT_EQ(j.at("command"), "vsgrasp-fault-campaign 'a b'");
+  EXPECT_DOUBLE_EQ(j.at("wall_s").get<double>(), 61.3);
+  ASSERT_EQ(j.at("trials").size(), 1u);
+  const auto& t = j.at("trials")[0];
+  EXPECT_EQ(t.at("process"), "servo");
+  EXPECT_EQ(t.at("seed"), 7);
+  EXPECT_EQ(t.at("killed"), true);
+  EXPECT_DOUBLE_EQ(t.at("respawn_s").get<double>(), 0.412);
+  EXPECT_TRUE(t.at("still_after_kill_ms").is_null());  // -1: not measured
+  EXPECT_DOUBLE_EQ(t.at("still_after_last_command_ms").get<double>(), 212.3);
+  EXPECT_TRUE(t.at("hold_after_kill_ms").is_null());
+  EXPECT_EQ(t.at("watchdog_stops"), 1);
+  EXPECT_DOUBLE_EQ(t.at("recovery_s").get<double>(), 3.33);
+  EXPECT_EQ(t.at("outcome"), "grasped | held");
+  const std::string md = fault_campaign::to_markdown({r}, "vsgrasp-fault-campaign", 61.26);
+  EXPECT_NE(md.find("| servo | ARM_SERVO | lockstep | 0.41 | 0.90 | resumed before it was still | 212 ms to still, 1 "
+                    "watchdog stops | n/a | resumed | 3.3 | succeeded: grasped / held |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("Produced by (1.0 min)"), std::string::npos) << md;
 }

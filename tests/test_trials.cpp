@@ -488,13 +488,23 @@ TEST(Writers, SummaryJsonParsesWithEveryFieldAndValue) {
   EXPECT_DOUBLE_EQ(sweep[0].at("success_rate").get<double>(), 1.0);
   EXPECT_TRUE(sweep[0].at("failure_causes").empty());
 
-  // The writer's own escaping and numbers read back as what they stand for.
+  // Strings read back as they were, a missing number is null, and bytes that
+  // are not UTF-8 do not break the file.
   const std::string odd = "a\"b\\\n\t\x01 \xc3\xa9";
-  EXPECT_EQ(json_string("a\"b\\\n"), "\"a\\\"b\\\\\\n\"");
-  EXPECT_EQ(nlohmann::json::parse(json_string(odd)).get<std::string>(), odd);
-  EXPECT_TRUE(nlohmann::json::parse(json_number(kNaN)).is_null());
-  EXPECT_DOUBLE_EQ(nlohmann::json::parse(json_number(12.5)).get<double>(), 12.5);
-  EXPECT_NEAR(nlohmann::json::parse(json_number(1.0 / 3)).get<double>(), 1.0 / 3, 1e-9);  // 9 significant digits
+  std::ostringstream os2;
+  write_summary_json(os2, o, {}, CampaignInfo{1, 0, true, kNaN, odd});
+  nlohmann::json j2;
+  ASSERT_NO_THROW(j2 = nlohmann::json::parse(os2.str())) << os2.str();
+  EXPECT_EQ(j2.at("campaign").at("started").get<std::string>(), odd);
+  EXPECT_TRUE(j2.at("campaign").at("wall_seconds").is_null());
+  EXPECT_TRUE(j2.at("modes").is_object() && j2.at("modes").empty());
+  EXPECT_TRUE(j2.at("sweep").is_array() && j2.at("sweep").empty());
+  std::ostringstream os3;
+  write_summary_json(os3, o, {}, CampaignInfo{1, 0, true, 1.0 / 3, "bad \xff byte"});
+  nlohmann::json j3;
+  ASSERT_NO_THROW(j3 = nlohmann::json::parse(os3.str())) << os3.str();
+  EXPECT_EQ(j3.at("campaign").at("started").get<std::string>(), "bad \xef\xbf\xbd byte");
+  EXPECT_DOUBLE_EQ(j3.at("campaign").at("wall_seconds").get<double>(), 1.0 / 3);
 }
 
 TEST(Writers, MarkdownTables) {

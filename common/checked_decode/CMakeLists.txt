@@ -5,5 +5,5 @@ add_library(vsgrasp_checked_decode
   src/checked_decode.cpp
   src/checked_decode_vsgrasp.cpp
   src/checked_decode_procman.cpp)
-target_include_directories(vsgrasp_checked_decode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(vsgrasp_checked_decode PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(vsgrasp_checked_decode PRIVATE vsgrasp_lcmtypes bot_procman_lcmtypes)

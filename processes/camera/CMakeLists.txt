@@ -1,5 +1,5 @@
-add_library(vsgrasp_camera src/frame_source.cpp src/offline_frames.cpp)
-target_include_directories(vsgrasp_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vsgrasp_camera PUBLIC ${OpenCV_LIBS} PRIVATE vsgrasp_base)
+add_library(vsgrasp_camera src/frame_source.cpp src/offline_frames.cpp src/tracked_pose_csv.cpp)
+target_include_directories(vsgrasp_camera PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(vsgrasp_camera PUBLIC ${OpenCV_LIBS} vsgrasp_lcmtypes PRIVATE vsgrasp_base fmt::fmt)
 add_executable(vsgrasp-camera src/main.cpp)
 target_link_libraries(vsgrasp-camera PRIVATE vsgrasp_camera vsgrasp_lcm vsgrasp_vision)

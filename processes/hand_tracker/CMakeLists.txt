@@ -7,9 +7,8 @@ add_library(vsgrasp_hand_tracker
   src/qr_plate_detector.cpp
   src/dot2_plate_detector.cpp
   src/hand_tracker.cpp)
-target_include_directories(vsgrasp_hand_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(vsgrasp_hand_tracker PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(vsgrasp_hand_tracker PUBLIC vsgrasp_files vsgrasp_lcmtypes ${OpenCV_LIBS} ${VISP_LIBRARIES}
   PRIVATE vsgrasp_vision vsgrasp_base)
 add_executable(vsgrasp-hand-tracker src/main.cpp)
 target_link_libraries(vsgrasp-hand-tracker PRIVATE vsgrasp_hand_tracker vsgrasp_camera vsgrasp_image_loop vsgrasp_lcm vsgrasp_vision)
-target_compile_definitions(vsgrasp-hand-tracker PRIVATE VSGRASP_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")

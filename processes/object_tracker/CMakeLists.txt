@@ -1,14 +1,14 @@
 add_library(vsgrasp_object_tracker src/model_files.cpp src/object_tracker.cpp src/keypoint_initialiser.cpp
   src/keypoint_file.cpp)
 # The box's keypoint learning data is made at build time (tools/learn_box, target
-# vsgrasp_box_keypoints) into the build tree; object::box_keypoints_path() returns it.
+# vsgrasp_box_keypoints) into the build tree's generated models folder
+# (cmake/install.cmake names it in vsgrasp-data-paths.txt, and installs the file
+# with the models); object::box_keypoints_path() finds it at run time.
 set(VSGRASP_BOX_KEYPOINTS ${CMAKE_BINARY_DIR}/models/box_keypoints.bin CACHE INTERNAL "the box's keypoint learning data")
-set_source_files_properties(src/keypoint_file.cpp PROPERTIES COMPILE_DEFINITIONS VSGRASP_BOX_KEYPOINTS="${VSGRASP_BOX_KEYPOINTS}")
-target_include_directories(vsgrasp_object_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(vsgrasp_object_tracker PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(vsgrasp_object_tracker PUBLIC vsgrasp_lcmtypes ${OpenCV_LIBS} ${VISP_LIBRARIES}
   PRIVATE vsgrasp_vision vsgrasp_files vsgrasp_base)
 add_executable(vsgrasp-object-tracker src/main.cpp)
 target_link_libraries(vsgrasp-object-tracker PRIVATE vsgrasp_object_tracker vsgrasp_camera vsgrasp_image_loop vsgrasp_lcm
   vsgrasp_vision vsgrasp_files)
-target_compile_definitions(vsgrasp-object-tracker PRIVATE VSGRASP_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
 add_dependencies(vsgrasp-object-tracker vsgrasp_box_keypoints)  # its default --keypoints

@@ -1,7 +1,7 @@
 # The taught grasp file (models/grasp_offset.yaml): its one reader and writer,
 # a library of its own so that the viewer reads the file as the servo does.
 add_library(vsgrasp_grasp_offset grasp_offset/src/grasp_offset.cpp)
-target_include_directories(vsgrasp_grasp_offset PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/grasp_offset/include)
+target_include_directories(vsgrasp_grasp_offset PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/grasp_offset/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(vsgrasp_grasp_offset PUBLIC visp_core PRIVATE vsgrasp_files vsgrasp_vision)
 
 # The servo library (processes/README.md, vsgrasp-servo, has the map): the control laws,
@@ -30,24 +30,9 @@ add_library(vsgrasp_servo
   src/stages/open_loop_descent.cpp
   src/stages/grasp.cpp
   src/stages/lift.cpp)
-target_include_directories(vsgrasp_servo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(vsgrasp_servo PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vsgrasp_servo PUBLIC vsgrasp_grasp_offset vsgrasp_robot_model vsgrasp_vision vsgrasp_files
   vsgrasp_base ${VISP_LIBRARIES})
 add_executable(vsgrasp-servo src/main.cpp)
 target_link_libraries(vsgrasp-servo PRIVATE vsgrasp_servo vsgrasp_lcm)
-target_compile_definitions(vsgrasp-servo PRIVATE VSGRASP_MODELS_DIR="${CMAKE_SOURCE_DIR}/models"
-  VSGRASP_SERVO_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/servo.yaml")
-# TEMPORARY (servo redesign check; removed before the report): the redesigned machine against the old one.
-if(EXISTS /tmp/vsgrasp-work/h3/legacy/legacy_diff_test.cpp)
-  foreach(variant exact quat nosweep)
-    add_executable(tmp_servo_legacy_diff_${variant} EXCLUDE_FROM_ALL /tmp/vsgrasp-work/h3/legacy/legacy_diff_test.cpp
-      /tmp/vsgrasp-work/h3/legacy/legacy_servo_state_machine.cpp)
-    target_include_directories(tmp_servo_legacy_diff_${variant} PRIVATE /tmp/vsgrasp-work/h3/legacy ${CMAKE_SOURCE_DIR}/tests)
-    target_link_libraries(tmp_servo_legacy_diff_${variant} PRIVATE vsgrasp_servo vsgrasp_sim_scenario vsgrasp_test_support
-      vsgrasp_lcmtypes GTest::gtest_main)
-  endforeach()
-  target_compile_definitions(tmp_servo_legacy_diff_exact PRIVATE LEGACY_VISP_MEAN LEGACY_SWEEP_RESET)
-  target_compile_definitions(tmp_servo_legacy_diff_quat PRIVATE LEGACY_SWEEP_RESET)
-  target_compile_definitions(tmp_servo_legacy_diff_nosweep PRIVATE LEGACY_VISP_MEAN)
-endif()

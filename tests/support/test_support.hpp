@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "vsgrasp/process/child_process.hpp"
+
 namespace vsgrasp::test {
 
 // A multicast URL (ttl=0: the traffic never leaves the host) on a port that no
@@ -22,37 +24,18 @@ int claim_test_port(int first, int last);
 std::string binary_path(const std::string& name);
 std::string source_path(const std::string& relative);
 
-// A child process with its stdout (and stderr, merged) on a pipe.
-class Subprocess {
+// A child process with its stdout and stderr (merged) on a pipe, in a process
+// group of its own: the project's ChildProcess (vsgrasp/process), started when
+// constructed with a command; extra_env entries (NAME=value) are set in its
+// environment. read_line, wait_for_output, output, wait, signal: ChildProcess's.
+class Subprocess : public process::ChildProcess {
  public:
   Subprocess() = default;
   explicit Subprocess(const std::vector<std::string>& argv, const std::vector<std::string>& extra_env = {});
-  ~Subprocess();
-  Subprocess(const Subprocess&) = delete;
-  Subprocess& operator=(const Subprocess&) = delete;
-
+  // Throws std::runtime_error if it cannot be started.
   void start(const std::vector<std::string>& argv, const std::vector<std::string>& extra_env = {});
-  pid_t pid() const { return pid_; }
-  bool running();
-  // Reads one line of output; false on EOF or time-out.
-  bool read_line(std::string& line, std::chrono::milliseconds timeout);
-  // Reads lines until one contains `needle`; false if it never comes.
-  bool wait_for_output(const std::string& needle, std::chrono::milliseconds timeout);
-  // Everything read so far.
-  const std::string& output() const { return all_; }
-  // Waits for exit; returns the exit code, 128 + signal, or -1 on time-out.
-  int wait(std::chrono::milliseconds timeout);
-  void signal(int sig);
-  // SIGTERM, then SIGKILL after a grace period.
-  void terminate();
-
- private:
-  pid_t pid_ = -1;
-  int fd_ = -1;
-  int status_ = -1;
-  bool reaped_ = false;
-  std::string pending_;
-  std::string all_;
+  // SIGTERM to its group, then SIGKILL after 3 s.
+  void terminate() { stop(3.0); }
 };
 
 }  // namespace vsgrasp::test

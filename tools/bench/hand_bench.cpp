@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <iostream>
 #include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/calib3d.hpp>
@@ -16,7 +17,10 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "vsgrasp/base/data_paths.hpp"
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
+#include "vsgrasp/report/figures.hpp"
+#include "vsgrasp/report/json_report.hpp"
 #include "vsgrasp/sim_app/simulator.hpp"
 #include "vsgrasp/sim_render/look_at.hpp"
 #include "vsgrasp/vision/camera_model.hpp"
@@ -25,6 +29,8 @@
 using namespace vsgrasp;
 using clk = std::chrono::steady_clock;
 using vsgrasp::sim::look_at;
+using vsgrasp::report::percentile;
+using vsgrasp::report::rounded;
 
 namespace {
 
@@ -33,12 +39,6 @@ struct View {
   double distance, tilt;
   std::string condition;
 };
-
-double pct(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)))];
-}
 
 // A camera looking at the plate centre from distance d, at `tilt` from the
 // plate normal, rolled, with the plate off the image centre by (du, dv) rad.
@@ -60,7 +60,7 @@ Eigen::Isometry3d camera_for(const Eigen::Isometry3d& wMm, double d, double tilt
 
 int main(int argc, char** argv) {
   CLI::App app("vsgrasp-hand-bench: hand tracker detectors on simulator renders with ground truth (JSON)");
-  std::string models = VSGRASP_MODELS_DIR;
+  std::string models = models_dir();
   int views = 240, repeats = 20;
   unsigned seed = 2024;
   app.add_option("--models", models)->capture_default_str();
@@ -102,8 +102,12 @@ int main(int argc, char** argv) {
                      d, tilt, c});
     }
 
-  std::printf("{\n  \"benchmark\": \"vsgrasp-hand-tracker\",\n  \"views_per_condition\": %d,\n  \"threads\": 1,\n"
-              "  \"range\": {\"distance_m\": [0.15, 0.8], \"tilt_deg\": [0, 60]},\n  \"detectors\": {\n", views);
+  report::Json out;
+  out["benchmark"] = "vsgrasp-hand-tracker";
+  out["views_per_condition"] = views;
+  out["threads"] = 1;
+  out["range"] = {{"distance_m", {0.15, 0.8}}, {"tilt_deg", {0, 60}}};
+  out["detectors"] = report::Json::object();
   const std::vector<std::string> detectors = {"roundel", "qr", "dot2"};
   for (std::size_t di = 0; di < detectors.size(); ++di) {
     const std::string& det = detectors[di];
@@ -234,33 +238,40 @@ int main(int argc, char** argv) {
           if (t_track.back() > 20) break;  // a slow detector fell back to a full search: timed once
         }
       }
-      full_ms[v.condition].push_back(pct(t_full, 0.5));
+      full_ms[v.condition].push_back(percentile(t_full, 0.5));
       for (double t : t_track) track_ms[v.condition].push_back(t);
-      full_ms["all"].push_back(pct(t_full, 0.5));
+      full_ms["all"].push_back(percentile(t_full, 0.5));
       for (double t : t_track) track_ms["all"].push_back(t);
     }
-    std::printf("    \"%s\": {\n      \"views_used\": \"1 in %zu\",\n      \"conditions\": {\n", det.c_str(), stride);
-    for (std::size_t ci = 0; ci < conditions.size(); ++ci) {
-      const std::string& c = conditions[ci];
-      std::printf("        \"%s\": {\"detection_rate\": %.4f, \"position_error_mm\": {\"median\": %.3f, \"p95\": %.3f},"
-                  " \"orientation_error_deg\": {\"median\": %.3f, \"p95\": %.3f}, \"full_search_ms_median\": %.3f,"
-                  " \"tracking_ms_median\": %.4f}%s\n",
-                  c.c_str(), total[c] ? double(detected[c]) / total[c] : 0.0, pct(err_mm[c], 0.5), pct(err_mm[c], 0.95),
-                  pct(err_deg[c], 0.5), pct(err_deg[c], 0.95), pct(full_ms[c], 0.5), pct(track_ms[c], 0.5),
-                  ci + 1 < conditions.size() ? "," : "");
-    }
-    const double track_med = pct(track_ms["all"], 0.5);
-    std::printf("      },\n      \"working_range_detection_rate\": %.4f,\n"
-                "      \"full_search_ms\": {\"median\": %.3f, \"p99\": %.3f},\n"
-                "      \"tracking_ms\": {\"median\": %.4f, \"p99\": %.4f, \"frames_per_second\": %.0f},\n"
-                "      \"position_error_mm_at_0.4m\": {\"median\": %.3f, \"p95\": %.3f, \"n\": %zu}\n    }%s\n",
-                working_total[det] ? double(working_det[det]) / working_total[det] : 0.0, pct(full_ms["all"], 0.5),
-                pct(full_ms["all"], 0.99), track_med, pct(track_ms["all"], 0.99), track_med > 0 ? 1000.0 / track_med : 0.0,
-                pct(err_mm_40, 0.5), pct(err_mm_40, 0.95), err_mm_40.size(), di + 1 < detectors.size() ? "," : "");
-    std::fflush(stdout);
+    report::Json d;
+    d["views_used"] = "1 in " + std::to_string(stride);
+    for (const std::string& c : conditions)
+      d["conditions"][c] = {
+          {"detection_rate", rounded(total[c] ? double(detected[c]) / total[c] : 0.0, 4)},
+          {"position_error_mm", {{"median", rounded(percentile(err_mm[c], 0.5), 3)}, {"p95", rounded(percentile(err_mm[c], 0.95), 3)}}},
+          {"orientation_error_deg",
+           {{"median", rounded(percentile(err_deg[c], 0.5), 3)}, {"p95", rounded(percentile(err_deg[c], 0.95), 3)}}},
+          {"full_search_ms_median", rounded(percentile(full_ms[c], 0.5), 3)},
+          {"tracking_ms_median", rounded(percentile(track_ms[c], 0.5), 4)}};
+    const double track_med = percentile(track_ms["all"], 0.5);
+    d["working_range_detection_rate"] = rounded(working_total[det] ? double(working_det[det]) / working_total[det] : 0.0, 4);
+    d["full_search_ms"] = {{"median", rounded(percentile(full_ms["all"], 0.5), 3)}, {"p99", rounded(percentile(full_ms["all"], 0.99), 3)}};
+    d["tracking_ms"] = {{"median", rounded(track_med, 4)},
+                        {"p99", rounded(percentile(track_ms["all"], 0.99), 4)},
+                        {"frames_per_second", rounded(track_med > 0 ? 1000.0 / track_med : 0.0, 0)}};
+    d["position_error_mm_at_0.4m"] = {{"median", rounded(percentile(err_mm_40, 0.5), 3)},
+                                      {"p95", rounded(percentile(err_mm_40, 0.95), 3)},
+                                      {"n", err_mm_40.size()}};
+    out["detectors"][det] = d;
+    std::fprintf(stderr, "[hand-bench] %s done\n", det.c_str());
   }
-  std::printf("  },\n  \"targets_roundel\": {\"tracking_fps_at_least\": 2000, \"full_search_ms_below\": 2.0,"
-              " \"working_range_detection_rate_at_least\": 0.99, \"position_error_mm_at_0.4m_at_most\": 2.0},\n"
-              "  \"working_range\": \"0.2 to 0.6 m, tilt up to 60 deg, every roundel in the image and not hidden by the arm; clean, noise, blur, low light (no occluder)\"\n}\n");
+  out["targets_roundel"] = {{"tracking_fps_at_least", 2000},
+                            {"full_search_ms_below", 2.0},
+                            {"working_range_detection_rate_at_least", 0.99},
+                            {"position_error_mm_at_0.4m_at_most", 2.0}};
+  out["working_range"] =
+      "0.2 to 0.6 m, tilt up to 60 deg, every roundel in the image and not hidden by the arm; clean, noise, blur, low "
+      "light (no occluder)";
+  report::write_json(std::cout, out);
   return 0;
 }

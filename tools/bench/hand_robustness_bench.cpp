@@ -16,10 +16,12 @@
 // frame cMh more than 1 cm or 5 deg from the truth). JSON on stdout;
 // --report-md FILE writes the Markdown fragment of docs/reliability.md.
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
@@ -28,14 +30,20 @@
 #include <sstream>
 #include <thread>
 
+#include "vsgrasp/base/data_paths.hpp"
 #include "vsgrasp/plate_renderer/plate_renderer.hpp"
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
 #include "vsgrasp/hand_tracker/roundel_detector.hpp"
 #include "vsgrasp/hand_tracker/roundel_plate_detector.hpp"
+#include "vsgrasp/process/shell_quote.hpp"
+#include "vsgrasp/report/figures.hpp"
+#include "vsgrasp/report/json_report.hpp"
 #include "vsgrasp/vision/calibration_file.hpp"
 #include "vsgrasp/vision/pose_convert.hpp"
 
 using namespace vsgrasp;
+using vsgrasp::report::percentile;
+using vsgrasp::report::rounded;
 
 namespace {
 
@@ -43,7 +51,7 @@ constexpr double kDeg = M_PI / 180;
 
 struct Outcome {
   bool tracking = false;
-  double err_mm = 0, err_deg = 0;
+  double err_mm = 0, err_deg = 0, reprojection_px = 0;
   std::string reason, raw;
   long us = 0;
 };
@@ -80,6 +88,7 @@ Outcome judge(const tracked_pose_t& m, const vpHomogeneousMatrix& true_cMh) {
   o.reason = o.tracking ? "" : reason_class(m.reason);
   o.raw = m.reason;
   o.us = static_cast<long>(m.processing_us);
+  o.reprojection_px = m.reprojection_error;
   if (o.tracking) {
     const vpHomogeneousMatrix est = to_vp(m.pose);
     o.err_mm = 1000 * translation_distance(est, true_cMh);
@@ -89,12 +98,6 @@ Outcome judge(const tracked_pose_t& m, const vpHomogeneousMatrix& true_cMh) {
 }
 
 bool wrong(const Outcome& o) { return o.tracking && (o.err_mm > 10 || o.err_deg > 5); }
-
-double pct(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)))];
-}
 
 struct Summary {
   long frames = 0, working = 0, working_detected = 0, tracking = 0, wrong = 0;
@@ -127,45 +130,47 @@ Summary summarise(const std::vector<Frame>& frames, bool after) {
   return s;
 }
 
-std::string json_summary(const Summary& s, bool after) {
-  std::ostringstream o;
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "{\"frames\": %ld, \"working_range_frames\": %ld, \"working_range_detected\": %ld, "
-                "\"working_range_detection_rate\": %.4f, \"tracking\": %ld, \"wrong_as_tracking\": %ld, "
-                "\"wrong_per_1000_frames\": %.3f, "
-                "\"position_error_mm\": {\"median\": %.3f, \"p95\": %.3f, \"max\": %.3f}, "
-                "\"orientation_error_deg\": {\"median\": %.3f, \"p95\": %.3f, \"max\": %.3f}, "
-                "\"time_us\": {\"median\": %.0f, \"p99\": %.0f}, \"lost\": {",
-                s.frames, s.working, s.working_detected, s.working ? double(s.working_detected) / s.working : 0.0, s.tracking,
-                s.wrong, s.frames ? 1000.0 * s.wrong / s.frames : 0.0, pct(s.err_mm, 0.5), pct(s.err_mm, 0.95), pct(s.err_mm, 1),
-                pct(s.err_deg, 0.5), pct(s.err_deg, 0.95), pct(s.err_deg, 1), pct(s.us, 0.5), pct(s.us, 0.99));
-  o << buf;
+report::Json json_summary(const Summary& s, bool after) {
+  report::Json j;
+  j["frames"] = s.frames;
+  j["working_range_frames"] = s.working;
+  j["working_range_detected"] = s.working_detected;
+  j["working_range_detection_rate"] = rounded(s.working ? double(s.working_detected) / s.working : 0.0, 4);
+  j["tracking"] = s.tracking;
+  j["wrong_as_tracking"] = s.wrong;
+  j["wrong_per_1000_frames"] = rounded(s.frames ? 1000.0 * s.wrong / s.frames : 0.0, 3);
+  j["position_error_mm"] = {{"median", rounded(percentile(s.err_mm, 0.5), 3)},
+                            {"p95", rounded(percentile(s.err_mm, 0.95), 3)},
+                            {"max", rounded(percentile(s.err_mm, 1), 3)}};
+  j["orientation_error_deg"] = {{"median", rounded(percentile(s.err_deg, 0.5), 3)},
+                                {"p95", rounded(percentile(s.err_deg, 0.95), 3)},
+                                {"max", rounded(percentile(s.err_deg, 1), 3)}};
+  j["time_us"] = {{"median", report::whole_number(percentile(s.us, 0.5))},
+                  {"p99", report::whole_number(percentile(s.us, 0.99))}};
   std::vector<std::pair<long, std::string>> lost;
   for (const auto& [k, n] : s.lost) lost.emplace_back(n, k);
   std::sort(lost.rbegin(), lost.rend());
-  for (std::size_t i = 0; i < lost.size() && i < 8; ++i) {
-    std::string k = lost[i].second;
-    std::replace(k.begin(), k.end(), '"', '\'');
-    o << (i ? ", " : "") << "\"" << k << "\": " << lost[i].first;
-  }
-  o << "}, \"wrong_examples\": [";
+  j["lost"] = report::Json::object();
+  for (std::size_t i = 0; i < lost.size() && i < 8; ++i) j["lost"][lost[i].second] = lost[i].first;
+  j["wrong_examples"] = report::Json::array();
   for (std::size_t i = 0; i < s.wrong_frames.size() && i < 6; ++i) {
     const Frame& f = *s.wrong_frames[i];
     const Outcome& w = after ? f.after : f.before;
-    std::snprintf(buf, sizeof buf, "%s{\"sequence\": %d, \"frame\": %d, \"distance_m\": %.3f, \"tilt_deg\": %.1f, \"error_mm\": %.1f, \"error_deg\": %.1f}",
-                  i ? ", " : "", f.sequence, f.index, f.distance, f.tilt_deg, w.err_mm, w.err_deg);
-    o << buf;
+    j["wrong_examples"].push_back({{"sequence", f.sequence},
+                                   {"frame", f.index},
+                                   {"distance_m", rounded(f.distance, 3)},
+                                   {"tilt_deg", rounded(f.tilt_deg, 1)},
+                                   {"error_mm", rounded(w.err_mm, 1)},
+                                   {"error_deg", rounded(w.err_deg, 1)}});
   }
-  o << "]}";
-  return o.str();
+  return j;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app("vsgrasp-hand-robustness-bench: wrong hand poses published as TRACKING, on independent renders (JSON)");
-  std::string models = VSGRASP_MODELS_DIR, report_md, json_out, dump;
+  std::string models = models_dir(), report_md, json_out, dump;
   int singles = 10000, sequences = 100, seq_frames = 100, jobs = 1;
   uint64_t seed = 11;
   app.add_option("--models", models)->capture_default_str();
@@ -192,8 +197,9 @@ int main(int argc, char** argv) {
   app.add_option("--samples", samples, "write the first 12 single frames to this folder (to look at the renders)");
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(1);
-  std::string cmdline = "build/bin/vsgrasp-hand-robustness-bench";
-  for (int i = 1; i < argc; ++i) cmdline += std::string(" ") + argv[i];
+  std::vector<std::string> words = {"build/bin/vsgrasp-hand-robustness-bench"};
+  words.insert(words.end(), argv + 1, argv + argc);
+  const std::string cmdline = process::join_command(words);
 
   const HandPlateLayout layout = load_hand_plate_layout(models + "/hand_plate.yaml");
   const camera_info_t camera = load_calibration(models + "/camera_bottom.yaml");
@@ -388,6 +394,12 @@ int main(int argc, char** argv) {
       for (const Frame& f : *set)
         by[std::string(f.working ? "working " : "outside ") + (f.after.tracking ? "tracking " : "lost ") +
            (f.found_by.empty() ? "-" : f.found_by)].push_back(f.passes);
+      // The residual of right poses: the centres' own noise.
+      std::vector<double> rms;
+      for (const Frame& f : *set)
+        if (f.working && f.after.tracking && !wrong(f.after)) rms.push_back(f.after.reprojection_px);
+      std::fprintf(stderr, "%s: reprojection error of right poses: median %.4f, p90 %.4f, p99 %.4f px\n", set == &single ? "single" : "sequence",
+                   percentile(rms, 0.5), percentile(rms, 0.9), percentile(rms, 0.99));
       for (auto& [k, v] : by) {
         std::sort(v.begin(), v.end());
         std::fprintf(stderr, "%s %s: %zu frames, passes median %d, max %d\n", set == &single ? "single" : "sequence", k.c_str(), v.size(),
@@ -396,29 +408,38 @@ int main(int argc, char** argv) {
     }
   }
   const Summary sb = summarise(single, false), sa = summarise(single, true), qb = summarise(seq, false), qa = summarise(seq, true);
-  std::ostringstream js;
-  js << "{\n  \"benchmark\": \"vsgrasp-hand-robustness\",\n  \"command\": \"" << cmdline << "\",\n"
-     << "  \"renderer\": \"own (plate_renderer.cpp), models/camera_bottom.yaml intrinsics and plumb-bob distortion, 4x4 supersampling\",\n"
-     << "  \"range\": {\"distance_m\": [0.2, 0.6], \"tilt_deg\": [0, 60], \"roll\": \"any\", \"image_position\": \"anywhere\"},\n"
-     << "  \"wrong\": \"TRACKING with the hand pose more than 10 mm or 5 deg from the truth\",\n"
-     << "  \"seed\": " << seed << ", \"jobs\": " << jobs << ", \"run_time_s\": " << static_cast<int>(seconds) << ",\n"
-     << "  \"single_frames\": {\n    \"before\": " << json_summary(sb, false) << ",\n    \"after\": " << json_summary(sa, true)
-     << "\n  },\n  \"sequences\": {\"count\": " << sequences << ", \"frames_each\": " << seq_frames
-     << ",\n    \"before\": " << json_summary(qb, false) << ",\n    \"after\": " << json_summary(qa, true) << "\n  }\n}\n";
-  std::fputs(js.str().c_str(), stdout);
-  if (!json_out.empty()) std::ofstream(json_out) << js.str();
+  report::Json js;
+  js["benchmark"] = "vsgrasp-hand-robustness";
+  js["command"] = cmdline;
+  js["renderer"] = "own (plate_renderer.cpp), models/camera_bottom.yaml intrinsics and plumb-bob distortion, 4x4 supersampling";
+  js["range"] = {{"distance_m", {0.2, 0.6}}, {"tilt_deg", {0, 60}}, {"roll", "any"}, {"image_position", "anywhere"}};
+  js["wrong"] = "TRACKING with the hand pose more than 10 mm or 5 deg from the truth";
+  js["seed"] = seed;
+  js["jobs"] = jobs;
+  js["run_time_s"] = static_cast<int>(seconds);
+  js["single_frames"] = {{"before", json_summary(sb, false)}, {"after", json_summary(sa, true)}};
+  js["sequences"] = {{"count", sequences},
+                     {"frames_each", seq_frames},
+                     {"before", json_summary(qb, false)},
+                     {"after", json_summary(qa, true)}};
+  report::write_json(std::cout, js);
+  if (!json_out.empty()) {
+    std::ofstream json_file(json_out);
+    report::write_json(json_file, js);
+  }
 
   if (!report_md.empty()) {
     std::ofstream md(report_md);
-    char buf[1024];
     md << "| set | tracker | frames | detected in the working range | published TRACKING | wrong as TRACKING (> 1 cm or > 5 deg) | error when right: median, p95 | time per frame: median, p99 |\n"
        << "|---|---|---|---|---|---|---|---|\n";
     auto row = [&](const char* set, const char* who, const Summary& s) {
-      std::snprintf(buf, sizeof buf, "| %s | %s | %ld | %.2f%% (%ld of %ld) | %ld | %ld (%.2f per 1000) | %.2f, %.2f mm; %.2f, %.2f deg | %.0f, %.0f us |\n", set,
-                    who, s.frames, s.working ? 100.0 * s.working_detected / s.working : 0.0, s.working_detected, s.working,
-                    s.tracking, s.wrong, s.frames ? 1000.0 * s.wrong / s.frames : 0.0, pct(s.err_mm, 0.5), pct(s.err_mm, 0.95),
-                    pct(s.err_deg, 0.5), pct(s.err_deg, 0.95), pct(s.us, 0.5), pct(s.us, 0.99));
-      md << buf;
+      using report::figure_text;
+      md << fmt::format("| {} | {} | {} | {:.2f}% ({} of {}) | {} | {} ({:.2f} per 1000) | {}, {} mm; {}, {} deg | {}, {} us |\n",
+                        set, who, s.frames, s.working ? 100.0 * s.working_detected / s.working : 0.0, s.working_detected,
+                        s.working, s.tracking, s.wrong, s.frames ? 1000.0 * s.wrong / s.frames : 0.0,
+                        figure_text(percentile(s.err_mm, 0.5), 2), figure_text(percentile(s.err_mm, 0.95), 2),
+                        figure_text(percentile(s.err_deg, 0.5), 2), figure_text(percentile(s.err_deg, 0.95), 2),
+                        figure_text(percentile(s.us, 0.5), 0), figure_text(percentile(s.us, 0.99), 0));
     };
     row("single frames (no history)", "before", sb);
     row("single frames (no history)", "after", sa);
@@ -428,7 +449,8 @@ int main(int argc, char** argv) {
        << "Renders by the benchmark's own renderer (not the simulator's), Pepper's bottom-camera intrinsics and distortion, "
        << "clutter, occluders, blur, exposure and noise; sequences: " << sequences << " x " << seq_frames
        << " frames at 15 fps whose tilt passes near zero. \"before\": one vpPose solution and no identification margin "
-       << "(the tracker as it was); \"after\": both planar solutions, margins and continuity.\n\n"
+       << "(the tracker's pose and identification as they were, with today's detector); \"after\": both planar solutions, "
+       << "margins and continuity.\n\n"
        << "Command (" << static_cast<int>(seconds) << " s):\n\n```sh\n" << cmdline << "\n```\n";
   }
   return 0;

@@ -23,11 +23,9 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <netinet/in.h>
-#include <poll.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -50,6 +48,10 @@
 #include "vsgrasp/image_t.hpp"
 #include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/netns_pair/netns_pair.hpp"
+#include "vsgrasp/process/child_process.hpp"
+#include "vsgrasp/process/shell_quote.hpp"
+#include "vsgrasp/report/figures.hpp"
+#include "vsgrasp/report/json_report.hpp"
 #include "vsgrasp/vision/image_convert.hpp"
 
 using namespace vsgrasp;
@@ -63,14 +65,6 @@ constexpr const char* kSeqKey = "seq";
 constexpr int kWidth = 640, kHeight = 480;
 
 double seconds_since(clk::time_point t0) { return std::chrono::duration<double>(clk::now() - t0).count(); }
-
-template <class T>
-double percentile(std::vector<T> v, double p) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())));
-  return static_cast<double>(v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)]);
-}
 
 double cpu_seconds_self() {
   rusage ru{};
@@ -256,7 +250,7 @@ int run_publisher(const RoleOptions& o) {
   std::printf("RESULT published=%lld skipped=%lld publish_failures=%lld duration_s=%.3f cpu_s=%.3f "
               "frame_bytes=%.0f encode_ms_median=%.3f\n",
               static_cast<long long>(published), static_cast<long long>(skipped), static_cast<long long>(failures), wall,
-              cpu, published ? bytes / double(published) : 0.0, percentile(encode_ms, 0.5));
+              cpu, published ? bytes / double(published) : 0.0, report::percentile(encode_ms, 0.5));
   std::printf("PUBLISHED %lld\n", static_cast<long long>(published));
   std::fflush(stdout);
   // END (with the count) until the parent has its subscribers' results.
@@ -346,7 +340,7 @@ int run_subscriber(const RoleOptions& o) {
               static_cast<long long>(s.duplicates), static_cast<long long>(missing), static_cast<long long>(runs),
               static_cast<long long>(range), s.end_published >= 0 ? 1 : 0, static_cast<long long>(s.no_seq),
               static_cast<long long>(s.convert_errors), static_cast<unsigned long long>(st.rejected()), cpu,
-              receive_buffer_of_port(url_port(o.url)), percentile(s.decode_ms, 0.5),
+              receive_buffer_of_port(url_port(o.url)), report::percentile(s.decode_ms, 0.5),
               drops0 >= 0 && drops1 >= 0 ? drops1 - drops0 : -1);
   std::string lat = "LATENCIES_US";
   for (std::size_t i = 0; i < s.latency_us.size(); ++i) lat += (i ? "," : " ") + std::to_string(s.latency_us[i]);
@@ -357,94 +351,22 @@ int run_subscriber(const RoleOptions& o) {
 
 // ------------------------------------------------------------ the parent
 
-// A child process with its stdout on a pipe (stderr is shared with ours).
-class Child {
- public:
-  explicit Child(const std::vector<std::string>& argv) {
-    int fds[2];
-    if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
-    pid_ = fork();
-    if (pid_ < 0) throw std::runtime_error("fork failed");
-    if (pid_ == 0) {
-      dup2(fds[1], STDOUT_FILENO);
-      close(fds[0]);
-      close(fds[1]);
-      std::vector<char*> a;
-      for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-      a.push_back(nullptr);
-      execv(a[0], a.data());
-      std::fprintf(stderr, "exec %s failed: %s\n", a[0], std::strerror(errno));
-      _exit(127);
-    }
-    close(fds[1]);
-    fd_ = fds[0];
-  }
-  ~Child() {
-    if (!reaped_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    if (fd_ >= 0) close(fd_);
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
+// A role of this bench in a child process: its stdout on a pipe, read line by
+// line (stderr is shared with ours).
+std::unique_ptr<process::ChildProcess> start_role(const std::vector<std::string>& argv) {
+  process::ChildOptions o;
+  o.output = process::ChildOptions::Output::Pipe;
+  o.merge_stderr = false;
+  o.die_with_parent = true;
+  auto child = std::make_unique<process::ChildProcess>(argv, o);
+  std::string why;
+  if (!child->start(&why)) throw std::runtime_error(why);
+  return child;
+}
 
-  // Reads lines until one starts with `prefix` (returned in *line); false
-  // at EOF or when the deadline passes.
-  bool wait_line(const std::string& prefix, std::string* line, clk::time_point deadline) {
-    for (;;) {
-      std::size_t nl;
-      while ((nl = pending_.find('\n')) != std::string::npos) {
-        std::string l = pending_.substr(0, nl);
-        pending_.erase(0, nl + 1);
-        if (l.rfind(prefix, 0) == 0) {
-          *line = l;
-          return true;
-        }
-      }
-      if (fd_ < 0) return false;
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - clk::now()).count();
-      if (left <= 0) return false;
-      pollfd p{fd_, POLLIN, 0};
-      const int r = poll(&p, 1, static_cast<int>(std::min<long long>(left, 1000)));
-      if (r < 0 && errno != EINTR) return false;
-      if (r <= 0) continue;
-      char buf[65536];
-      const ssize_t n = read(fd_, buf, sizeof buf);
-      if (n <= 0) {
-        close(fd_);
-        fd_ = -1;
-        continue;
-      }
-      pending_.append(buf, static_cast<std::size_t>(n));
-    }
-  }
-  void signal(int sig) {
-    if (!reaped_) kill(pid_, sig);
-  }
-  // Exit status (or 128+signal); -1 if still running at the deadline.
-  int wait(clk::time_point deadline) {
-    while (!reaped_) {
-      int st = 0;
-      const pid_t r = waitpid(pid_, &st, WNOHANG);
-      if (r == pid_) {
-        reaped_ = true;
-        status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-        break;
-      }
-      if (clk::now() > deadline) return -1;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return status_;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int fd_ = -1;
-  bool reaped_ = false;
-  int status_ = -1;
-  std::string pending_;
-};
+std::chrono::milliseconds until(clk::time_point deadline) {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(deadline - clk::now());
+}
 
 std::map<std::string, std::string> parse_kv(const std::string& line) {
   std::map<std::string, std::string> kv;
@@ -552,19 +474,19 @@ CaseResult run_case(const Case& c, const Options& o, int port, const std::string
     return a;
   };
   const HostCpu cpu0 = host_cpu();
-  std::vector<std::unique_ptr<Child>> subs;
+  std::vector<std::unique_ptr<process::ChildProcess>> subs;
   std::string line;
   for (int i = 0; i < o.subscribers; ++i) {
-    subs.push_back(std::make_unique<Child>(argv_for(sub_prefix, "subscribe")));
-    if (!subs.back()->wait_line("READY", &line, clk::now() + std::chrono::seconds(60))) {
+    subs.push_back(start_role(argv_for(sub_prefix, "subscribe")));
+    if (!subs.back()->wait_for_output("READY", std::chrono::seconds(60), &line)) {
       r.error = "a subscriber did not start";
       return r;
     }
     r.rcvbuf.push_back(static_cast<int>(num(parse_kv(line), "rcvbuf", -1)));
   }
-  Child pub(argv_for(pub_prefix, "publish"));
+  const auto pub = start_role(argv_for(pub_prefix, "publish"));
   const auto pub_deadline = clk::now() + std::chrono::duration_cast<clk::duration>(std::chrono::duration<double>(o.duration + 120));
-  if (!pub.wait_line("RESULT", &line, pub_deadline)) {
+  if (!pub->wait_for_output("RESULT", until(pub_deadline), &line)) {
     r.error = "the publisher did not finish";
     return r;
   }
@@ -575,12 +497,12 @@ CaseResult run_case(const Case& c, const Options& o, int port, const std::string
   r.frame_bytes = num(kv, "frame_bytes");
   r.encode_ms = num(kv, "encode_ms_median");
   r.pub_cpu_cores = num(kv, "cpu_s") / std::max(1e-6, r.duration);
-  std::vector<int64_t> lat;
+  std::vector<double> lat;
   double sub_cpu = 0;
   for (auto& s : subs) {
-    if (!s->wait_line("RESULT", &line, clk::now() + std::chrono::seconds(20))) {
+    if (!s->wait_for_output("RESULT", std::chrono::seconds(20), &line)) {
       s->signal(SIGTERM);  // END never came: report what it has
-      if (!s->wait_line("RESULT", &line, clk::now() + std::chrono::seconds(20))) {
+      if (!s->wait_for_output("RESULT", std::chrono::seconds(20), &line)) {
         r.error = "a subscriber gave no result";
         return r;
       }
@@ -598,22 +520,22 @@ CaseResult run_case(const Case& c, const Options& o, int port, const std::string
     if (num(kv, "end_seen") != 1) r.end_seen_by_all = false;
     r.kernel_drops = std::max(r.kernel_drops, num(kv, "kernel_drops", -1));
     sub_cpu += num(kv, "cpu_s");
-    if (s->wait_line("LATENCIES_US", &line, clk::now() + std::chrono::seconds(20))) {
+    if (s->wait_for_output("LATENCIES_US", std::chrono::seconds(20), &line)) {
       std::istringstream is(line.substr(std::strlen("LATENCIES_US")));
       std::string tok;
       while (std::getline(is, tok, ','))
-        if (!tok.empty() && tok != " ") lat.push_back(std::atoll(tok.c_str()));
+        if (!tok.empty() && tok != " ") lat.push_back(static_cast<double>(std::atoll(tok.c_str())));
     }
-    s->wait(clk::now() + std::chrono::seconds(10));
+    s->wait(std::chrono::seconds(10));
   }
-  pub.signal(SIGTERM);
-  pub.wait(clk::now() + std::chrono::seconds(10));
+  pub->signal(SIGTERM);
+  pub->wait(std::chrono::seconds(10));
   const HostCpu cpu1 = host_cpu();
   r.sub_cpu_cores = sub_cpu / std::max(1e-6, r.duration) / std::max(1, o.subscribers);
   if (!lat.empty()) {
-    r.lat_med_ms = percentile(lat, 0.5) * 1e-3;
-    r.lat_p99_ms = percentile(lat, 0.99) * 1e-3;
-    r.lat_max_ms = percentile(lat, 1.0) * 1e-3;
+    r.lat_med_ms = report::percentile(lat, 0.5) * 1e-3;
+    r.lat_p99_ms = report::percentile(lat, 0.99) * 1e-3;
+    r.lat_max_ms = report::percentile(lat, 1.0) * 1e-3;
   }
   const double wall = std::max(1e-6, cpu1.total - cpu0.total) / static_cast<double>(sysconf(_SC_NPROCESSORS_ONLN));
   r.host_busy_cores = (cpu1.busy - cpu0.busy) / wall;
@@ -622,68 +544,70 @@ CaseResult run_case(const Case& c, const Options& o, int port, const std::string
   return r;
 }
 
-std::string json_num(double v, int prec = 3) {
-  if (!std::isfinite(v)) return "null";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
-std::string json_str(const std::string& s) {
-  std::string o = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') o += '\\';
-    o += ch;
-  }
-  return o + "\"";
-}
-std::string fmt(const char* f, double v) {
-  if (!std::isfinite(v)) return "-";
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
 std::string to_json(const std::vector<CaseResult>& rs, const Options& o, const std::string& command, double run_s,
                     const std::string& source) {
-  std::ostringstream j;
-  j << "{\n  \"benchmark\": \"lcm-load\",\n  \"command\": " << json_str(command) << ",\n  \"run_time_s\": "
-    << json_num(run_s, 1) << ",\n  \"width\": " << kWidth << ", \"height\": " << kHeight << ",\n  \"duration_s\": "
-    << json_num(o.duration, 1) << ", \"subscribers\": " << o.subscribers << ", \"jpeg_quality\": " << o.jpeg_quality
-    << ",\n  \"image\": " << json_str(source) << ",\n  \"cores\": " << sysconf(_SC_NPROCESSORS_ONLN)
-    << ",\n  \"rmem_default\": " << read_long("/proc/sys/net/core/rmem_default", -1)
-    << ", \"rmem_max\": " << read_long("/proc/sys/net/core/rmem_max", -1) << ",\n  \"cases\": [\n";
-  for (std::size_t i = 0; i < rs.size(); ++i) {
-    const auto& r = rs[i];
-    j << "    {\"name\": " << json_str(r.c.name) << ", \"format\": " << json_str(r.c.format)
-      << ", \"link\": " << json_str(r.c.veth ? "veth between two network namespaces" : "loopback")
-      << ", \"fps\": " << json_num(r.c.veth ? o.veth_fps : o.fps, 1) << ", \"url\": " << json_str(r.url);
+  using report::rounded;
+  using report::whole_number;
+  report::Json j;
+  j["benchmark"] = "lcm-load";
+  j["command"] = command;
+  j["run_time_s"] = rounded(run_s, 1);
+  j["width"] = kWidth;
+  j["height"] = kHeight;
+  j["duration_s"] = rounded(o.duration, 1);
+  j["subscribers"] = o.subscribers;
+  j["jpeg_quality"] = o.jpeg_quality;
+  j["image"] = source;
+  j["cores"] = sysconf(_SC_NPROCESSORS_ONLN);
+  j["rmem_default"] = read_long("/proc/sys/net/core/rmem_default", -1);
+  j["rmem_max"] = read_long("/proc/sys/net/core/rmem_max", -1);
+  j["cases"] = report::Json::array();
+  for (const auto& r : rs) {
+    report::Json c;
+    c["name"] = r.c.name;
+    c["format"] = r.c.format;
+    c["link"] = r.c.veth ? "veth between two network namespaces" : "loopback";
+    c["fps"] = rounded(r.c.veth ? o.veth_fps : o.fps, 1);
+    c["url"] = r.url;
     if (!r.error.empty()) {
-      j << ", \"error\": " << json_str(r.error) << "}" << (i + 1 < rs.size() ? "," : "") << "\n";
+      c["error"] = r.error;
+      j["cases"].push_back(c);
       continue;
     }
-    j << ", \"recv_buf_size_requested\": " << r.requested_buf << ", \"so_rcvbuf\": [";
-    for (std::size_t k = 0; k < r.rcvbuf.size(); ++k) j << (k ? ", " : "") << r.rcvbuf[k];
-    j << "], \"subscribers\": " << r.subscribers << ", \"published\": " << json_num(r.published, 0)
-      << ", \"skipped_late\": " << json_num(r.skipped, 0) << ", \"duration_s\": " << json_num(r.duration, 2)
-      << ", \"frame_bytes\": " << json_num(r.frame_bytes, 0) << ", \"encode_ms_median\": " << json_num(r.encode_ms)
-      << ", \"lost_frames\": " << json_num(r.lost, 0) << ", \"sequence_gaps\": " << json_num(r.gaps, 0)
-      << ", \"loss_percent\": " << json_num(100.0 * r.lost / std::max(1.0, r.published * r.subscribers), 2)
-      << ", \"duplicates\": " << json_num(r.duplicates, 0) << ", \"convert_errors\": " << json_num(r.convert_errors, 0)
-      << ", \"rejected\": " << json_num(r.rejected, 0)
-      << ", \"kernel_rcvbuf_drops\": " << json_num(r.kernel_drops >= 0 ? r.kernel_drops : std::nan(""), 0) << ", \"end_seen_by_all\": " << (r.end_seen_by_all ? "true" : "false")
-      << ", \"latency_ms\": {\"median\": " << json_num(r.lat_med_ms) << ", \"p99\": " << json_num(r.lat_p99_ms)
-      << ", \"max\": " << json_num(r.lat_max_ms) << "}, \"decode_ms_median\": " << json_num(r.decode_ms)
-      << ", \"publisher_cpu_cores\": " << json_num(r.pub_cpu_cores) << ", \"subscriber_cpu_cores_each\": "
-      << json_num(r.sub_cpu_cores) << ", \"host_busy_cores\": " << json_num(r.host_busy_cores, 2)
-      << ", \"other_processes_busy_cores\": " << json_num(r.other_busy_cores, 2) << ", \"loadavg_1min\": "
-      << json_num(r.load1, 2) << "}" << (i + 1 < rs.size() ? "," : "") << "\n";
+    c["recv_buf_size_requested"] = r.requested_buf;
+    c["so_rcvbuf"] = r.rcvbuf;
+    c["subscribers"] = r.subscribers;
+    c["published"] = whole_number(r.published);
+    c["skipped_late"] = whole_number(r.skipped);
+    c["duration_s"] = rounded(r.duration, 2);
+    c["frame_bytes"] = whole_number(r.frame_bytes);
+    c["encode_ms_median"] = rounded(r.encode_ms, 3);
+    c["lost_frames"] = whole_number(r.lost);
+    c["sequence_gaps"] = whole_number(r.gaps);
+    c["loss_percent"] = rounded(100.0 * r.lost / std::max(1.0, r.published * r.subscribers), 2);
+    c["duplicates"] = whole_number(r.duplicates);
+    c["convert_errors"] = whole_number(r.convert_errors);
+    c["rejected"] = whole_number(r.rejected);
+    c["kernel_rcvbuf_drops"] = whole_number(r.kernel_drops >= 0 ? r.kernel_drops : std::nan(""));
+    c["end_seen_by_all"] = r.end_seen_by_all;
+    c["latency_ms"] = {{"median", rounded(r.lat_med_ms, 3)}, {"p99", rounded(r.lat_p99_ms, 3)},
+                       {"max", rounded(r.lat_max_ms, 3)}};
+    c["decode_ms_median"] = rounded(r.decode_ms, 3);
+    c["publisher_cpu_cores"] = rounded(r.pub_cpu_cores, 3);
+    c["subscriber_cpu_cores_each"] = rounded(r.sub_cpu_cores, 3);
+    c["host_busy_cores"] = rounded(r.host_busy_cores, 2);
+    c["other_processes_busy_cores"] = rounded(r.other_busy_cores, 2);
+    c["loadavg_1min"] = rounded(r.load1, 2);
+    j["cases"].push_back(c);
   }
-  j << "  ]\n}\n";
-  return j.str();
+  std::ostringstream os;
+  report::write_json(os, j);
+  return os.str();
 }
 
 std::string to_markdown(const std::vector<CaseResult>& rs, const Options& o, const std::string& command, double run_s,
                         const std::string& source) {
+  using report::figure_text;
   std::ostringstream m;
   bool loopback = false, veth = false, mjpeg = false;
   for (const auto& r : rs) {
@@ -691,13 +615,13 @@ std::string to_markdown(const std::vector<CaseResult>& rs, const Options& o, con
     mjpeg = mjpeg || r.c.format == "mjpeg";
   }
   std::string rates;
-  if (loopback) rates += json_num(o.fps, 0) + " fps on loopback";
+  if (loopback) rates += figure_text(o.fps, 0) + " fps on loopback";
   if (veth)
-    rates += std::string(loopback ? ", " : "") + json_num(o.veth_fps, 0) +
+    rates += std::string(loopback ? ", " : "") + figure_text(o.veth_fps, 0) +
              " fps across a veth between two network namespaces (publisher in one, subscribers in the other)";
-  m << "Command (" << json_num(run_s, 0) << " s): `" << command << "`\n\n";
+  m << "Command (" << figure_text(run_s, 0, "s") << "): `" << command << "`\n\n";
   m << "One publisher process, " << o.subscribers << " subscriber processes receiving 640x480 frames through `LcmNode` "
-    << "and converting every frame to a `cv::Mat`; " << json_num(o.duration, 0) << " s per case, " << rates << ".";
+    << "and converting every frame to a `cv::Mat`; " << figure_text(o.duration, 0, "s") << " per case, " << rates << ".";
   if (mjpeg) m << " MJPEG is OpenCV `imencode` at quality " << o.jpeg_quality << ".";
   m << " Image: " << source << ", with per-frame noise (sigma 2). Latency: the publisher's stamp "
     << "(before encoding) to the subscriber's handler. Lost: frames missing from each subscriber's sequence, summed "
@@ -715,13 +639,14 @@ std::string to_markdown(const std::vector<CaseResult>& rs, const Options& o, con
     }
     const int given = r.rcvbuf.empty() ? -1 : *std::min_element(r.rcvbuf.begin(), r.rcvbuf.end());
     m << "| " << r.c.name << " | " << (r.c.veth ? "veth (2 netns)" : "loopback") << " | "
-      << fmt("%.0f", r.c.veth ? o.veth_fps : o.fps) << " | " << r.requested_buf << " | "
-      << (given > 0 ? std::to_string(given) : "?") << " | " << fmt("%.0f", r.frame_bytes) << " | "
-      << fmt("%.0f", r.published) << " | " << fmt("%.0f", r.lost) << " (" << fmt("%.0f", r.gaps) << ") | "
-      << fmt("%.2f %%", 100.0 * r.lost / std::max(1.0, r.published * r.subscribers)) << " | "
-      << (r.kernel_drops >= 0 ? fmt("%.0f", r.kernel_drops) : "?") << " | " << fmt("%.1f ms", r.lat_med_ms) << " | " << fmt("%.1f ms", r.lat_p99_ms) << " | " << fmt("%.2f", r.pub_cpu_cores)
-      << " | " << fmt("%.2f", r.sub_cpu_cores) << " | " << fmt("%.2f", r.host_busy_cores) << " ("
-      << fmt("%.2f", r.other_busy_cores) << ") | " << fmt("%.2f", r.load1) << " |\n";
+      << figure_text(r.c.veth ? o.veth_fps : o.fps, 0) << " | " << r.requested_buf << " | "
+      << (given > 0 ? std::to_string(given) : "?") << " | " << figure_text(r.frame_bytes, 0) << " | "
+      << figure_text(r.published, 0) << " | " << figure_text(r.lost, 0) << " (" << figure_text(r.gaps, 0) << ") | "
+      << figure_text(100.0 * r.lost / std::max(1.0, r.published * r.subscribers), 2, "%") << " | "
+      << (r.kernel_drops >= 0 ? figure_text(r.kernel_drops, 0) : "?") << " | " << figure_text(r.lat_med_ms, 1, "ms")
+      << " | " << figure_text(r.lat_p99_ms, 1, "ms") << " | " << figure_text(r.pub_cpu_cores, 2) << " | "
+      << figure_text(r.sub_cpu_cores, 2) << " | " << figure_text(r.host_busy_cores, 2) << " ("
+      << figure_text(r.other_busy_cores, 2) << ") | " << figure_text(r.load1, 2) << " |\n";
   }
   m << "\n*default*: `recv_buf_size` is half of net.core.rmem_default, so the socket has what one that never sets "
        "SO_RCVBUF gets (the kernel doubles the value asked and reports the double); *raised*: the project's 8 MiB "
@@ -810,8 +735,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "vsgrasp-lcm-load-bench: no cases\n");
     return 2;
   }
-  std::string command = "build/bin/vsgrasp-lcm-load-bench";
-  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+  std::vector<std::string> words = {"build/bin/vsgrasp-lcm-load-bench"};
+  words.insert(words.end(), argv + 1, argv + argc);
+  const std::string command = process::join_command(words);
   const std::string exe = self_exe();
   std::string source;
   base_frame(o.image, &source);

@@ -11,15 +11,19 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <iostream>
 #include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "vsgrasp/base/data_paths.hpp"
 #include "vsgrasp/object_tracker/keypoint_file.hpp"
 #include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
 #include "vsgrasp/object_tracker/object_tracker.hpp"
+#include "vsgrasp/report/figures.hpp"
+#include "vsgrasp/report/json_report.hpp"
 #include "vsgrasp/sim_app/simulator.hpp"
 #include "vsgrasp/sim_render/look_at.hpp"
 #include "vsgrasp/vision/camera_model.hpp"
@@ -27,13 +31,10 @@
 
 using namespace vsgrasp;
 using clk = std::chrono::steady_clock;
+using vsgrasp::report::percentile;
+using vsgrasp::report::rounded;
 
 namespace {
-double pct(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)))];
-}
 struct Frame {
   cv::Mat gray;
   vpHomogeneousMatrix cMo;
@@ -44,7 +45,7 @@ struct Frame {
 
 int main(int argc, char** argv) {
   CLI::App app("vsgrasp-object-bench: object tracker on simulator renders with ground truth (JSON)");
-  std::string models = VSGRASP_MODELS_DIR;
+  std::string models = models_dir();
   int trajectories = 3, frames = 120;
   app.add_option("--models", models)->capture_default_str();
   std::string keypoints = object::box_keypoints_path();
@@ -104,8 +105,13 @@ int main(int argc, char** argv) {
 
   auto kp = std::make_shared<object::KeypointInitialiser>();
   kp->load(keypoints);
-  std::printf("{\n  \"benchmark\": \"vsgrasp-object-tracker\",\n  \"trajectories\": %d,\n  \"frames_per_trajectory\": %d,\n"
-              "  \"distance_m\": [0.3, 1.5],\n  \"threads\": 1,\n  \"modes\": {\n", trajectories, frames);
+  report::Json out;
+  out["benchmark"] = "vsgrasp-object-tracker";
+  out["trajectories"] = trajectories;
+  out["frames_per_trajectory"] = frames;
+  out["distance_m"] = {0.3, 1.5};
+  out["threads"] = 1;
+  out["modes"] = report::Json::object();
   const std::vector<std::string> modes = {"edge", "klt", "edge+klt"};
   for (std::size_t mi = 0; mi < modes.size(); ++mi) {
     std::vector<double> t_ms, e_mm, e_deg, near_mm, near_deg, init_ms;
@@ -144,15 +150,24 @@ int main(int argc, char** argv) {
         }
       }
     }
-    std::printf("    \"%s\": {\"frame_ms\": {\"median\": %.2f, \"p99\": %.2f}, \"translation_error_mm\": {\"median\": %.2f, \"p95\": %.2f},"
-                " \"rotation_error_deg\": {\"median\": %.2f, \"p95\": %.2f}, \"within_0.6m\": {\"translation_error_mm_median\": %.2f,"
-                " \"rotation_error_deg_median\": %.2f, \"frames\": %zu}, \"frames_lost\": %d, \"frames_lost_while_visible\": %d,"
-                " \"frames\": %d, \"reinit_attempt_ms_median\": %.1f}%s\n",
-                modes[mi].c_str(), pct(t_ms, 0.5), pct(t_ms, 0.99), pct(e_mm, 0.5), pct(e_mm, 0.95), pct(e_deg, 0.5), pct(e_deg, 0.95),
-                pct(near_mm, 0.5), pct(near_deg, 0.5), near_mm.size(), lost, lost_visible, total, pct(init_ms, 0.5),
-                mi + 1 < modes.size() ? "," : "");
+    out["modes"][modes[mi]] = {
+        {"frame_ms", {{"median", rounded(percentile(t_ms, 0.5), 2)}, {"p99", rounded(percentile(t_ms, 0.99), 2)}}},
+        {"translation_error_mm", {{"median", rounded(percentile(e_mm, 0.5), 2)}, {"p95", rounded(percentile(e_mm, 0.95), 2)}}},
+        {"rotation_error_deg", {{"median", rounded(percentile(e_deg, 0.5), 2)}, {"p95", rounded(percentile(e_deg, 0.95), 2)}}},
+        {"within_0.6m",
+         {{"translation_error_mm_median", rounded(percentile(near_mm, 0.5), 2)},
+          {"rotation_error_deg_median", rounded(percentile(near_deg, 0.5), 2)},
+          {"frames", near_mm.size()}}},
+        {"frames_lost", lost},
+        {"frames_lost_while_visible", lost_visible},
+        {"frames", total},
+        {"reinit_attempt_ms_median", rounded(percentile(init_ms, 0.5), 1)}};
+    std::fprintf(stderr, "[object-bench] %s done\n", modes[mi].c_str());
   }
-  std::printf("  },\n  \"targets\": {\"edge+klt_frame_ms_below\": 10, \"within_0.6m_mm_at_most\": 3, \"within_0.6m_deg_at_most\": 1,"
-              " \"recovery_s_at_most\": 1}\n}\n");
+  out["targets"] = {{"edge+klt_frame_ms_below", 10},
+                    {"within_0.6m_mm_at_most", 3},
+                    {"within_0.6m_deg_at_most", 1},
+                    {"recovery_s_at_most", 1}};
+  report::write_json(std::cout, out);
   return 0;
 }

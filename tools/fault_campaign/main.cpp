@@ -9,13 +9,14 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 
+#include "vsgrasp/base/data_paths.hpp"
 #include "vsgrasp/base/log.hpp"
 #include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/fault_campaign/fault_report.hpp"
 #include "vsgrasp/fault_campaign/fault_trial.hpp"
 #include "vsgrasp/lcm/cli.hpp"
+#include "vsgrasp/process/shell_quote.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::fault_campaign;
@@ -27,9 +28,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> processes = simulated_processes();
   std::vector<std::string> stages = {"BASE_APPROACH", "ARM_SERVO"};
   FaultTrialConfig base;
-  base.bin_dir = VSGRASP_FC_BIN_DIR;
-  base.models_dir = VSGRASP_FC_MODELS_DIR;
-  base.procman_cfg = VSGRASP_FC_PROCMAN_CFG;
+  base.bin_dir = executable_dir();
+  base.models_dir = models_dir();
+  base.procman_cfg = data_file("procman.cfg");
   std::string out = "/tmp/vsgrasp-fault-campaign-" + std::to_string(getpid());
   std::string report_md, json_file;
   std::vector<std::string> realtime_processes = {"servo"};
@@ -49,8 +50,7 @@ int main(int argc, char** argv) {
   app.add_option("--json", json_file, "write the figures as JSON here");
   app.add_option("--timeout", base.trial_timeout_s, "wall seconds per grasp")->capture_default_str();
   if (int rc = parse_command_line(app, argc, argv, common, "vsgrasp-fault-campaign"); rc >= 0) return rc;
-  std::ostringstream cmd;
-  for (int i = 0; i < argc; ++i) cmd << (i ? " " : "") << argv[i];
+  const std::string cmd = process::join_command(std::vector<std::string>(argv, argv + argc));
   ::mkdir(out.c_str(), 0755);
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -83,11 +83,11 @@ int main(int argc, char** argv) {
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string md = to_markdown(results, cmd.str(), wall);
+  const std::string md = to_markdown(results, cmd, wall);
   std::fputs(md.c_str(), stdout);
   std::fflush(stdout);
   if (!report_md.empty()) std::ofstream(report_md) << md;
-  if (!json_file.empty()) std::ofstream(json_file) << to_json(results, cmd.str(), wall);
+  if (!json_file.empty()) std::ofstream(json_file) << to_json(results, cmd, wall);
   for (const auto& r : results)
     if (!r.error.empty()) return 1;
   return 0;

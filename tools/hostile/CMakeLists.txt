@@ -5,5 +5,4 @@ target_include_directories(vsgrasp_hostile PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(vsgrasp_hostile PUBLIC vsgrasp_lcmtypes bot_procman_lcmtypes)
 
 add_executable(vsgrasp-hostile src/main.cpp src/process_report.cpp)
-target_link_libraries(vsgrasp-hostile PRIVATE vsgrasp_hostile vsgrasp_lcm CLI11::CLI11)
-target_compile_definitions(vsgrasp-hostile PRIVATE VSGRASP_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
+target_link_libraries(vsgrasp-hostile PRIVATE vsgrasp_hostile vsgrasp_lcm vsgrasp_process vsgrasp_report CLI11::CLI11)

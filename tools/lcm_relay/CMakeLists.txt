@@ -10,6 +10,7 @@ add_library(vsgrasp_lcm_relay
   src/relay_stats.cpp
   src/relay.cpp)
 target_include_directories(vsgrasp_lcm_relay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vsgrasp_lcm_relay PRIVATE vsgrasp_report)
 
 add_executable(vsgrasp-lcm-relay src/main.cpp)
 target_link_libraries(vsgrasp-lcm-relay PRIVATE vsgrasp_lcm_relay vsgrasp_lcm CLI11::CLI11)

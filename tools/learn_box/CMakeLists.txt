@@ -1,8 +1,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(vsgrasp-learn-box main.cpp check.cpp)
-target_link_libraries(vsgrasp-learn-box PRIVATE vsgrasp_object_tracker vsgrasp_sim_app vsgrasp_vision CLI11::CLI11
+target_link_libraries(vsgrasp-learn-box PRIVATE vsgrasp_object_tracker vsgrasp_sim_app vsgrasp_vision vsgrasp_base CLI11::CLI11
   nlohmann_json::nlohmann_json)
-target_compile_definitions(vsgrasp-learn-box PRIVATE VSGRASP_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
 
 # The box's keypoint learning data, made by the build rather than kept in git
 # (about 10 s, one core; headless: the renderer is EGL surfaceless). Made again

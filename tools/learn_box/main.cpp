@@ -16,6 +16,7 @@
 #include <visp3/mbt/vpMbGenericTracker.h>
 
 #include "check.hpp"
+#include "vsgrasp/base/data_paths.hpp"
 #include "vsgrasp/object_tracker/keypoint_file.hpp"
 #include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
 #include "vsgrasp/object_tracker/model_files.hpp"
@@ -33,7 +34,7 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   CLI::App app("vsgrasp-learn-box: learn the box keypoints for automatic initialisation");
-  std::string models = VSGRASP_MODELS_DIR, out = object::box_keypoints_path();
+  std::string models = models_dir(), out = object::box_keypoints_path();
   int azimuths = 16;
   std::vector<double> distances = {0.4, 0.7, 1.0, 1.4}, elevations = {25, 50};
   app.add_option("--models", models)->capture_default_str();

@@ -1,3 +1,2 @@
 add_executable(vsgrasp-teach-grasp main.cpp)
 target_link_libraries(vsgrasp-teach-grasp PRIVATE vsgrasp_servo vsgrasp_sim_scenario vsgrasp_lcm CLI11::CLI11)
-target_compile_definitions(vsgrasp-teach-grasp PRIVATE VSGRASP_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")

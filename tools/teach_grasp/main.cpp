@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "vsgrasp/base/data_paths.hpp"
 #include "vsgrasp/base/log.hpp"
 #include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/grasp_offset/grasp_offset.hpp"
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
   CommonOptions common;
   add_common_options(app, common);
   std::string out = "grasp_offset.yaml";
-  std::string model_path = std::string(VSGRASP_MODELS_DIR) + "/pepper.urdf";
+  std::string model_path = models_dir() + "/pepper.urdf";
   double ahead = 0.26, right = 0.20, head_yaw = NAN, head_pitch = NAN, aim_below = 0.02, timeout = 120;
   app.add_option("--out", out,
                  "file name the servo writes, beside its own --grasp-offset file (a bare name: the servo refuses paths)")

@@ -11,7 +11,6 @@ add_library(vsgrasp_trials
   src/json_summary.cpp
   src/markdown_tables.cpp
   src/gnuplot_scripts.cpp
-  src/child_process.cpp
   src/binaries.cpp
   src/progress.cpp
   src/job.cpp
@@ -19,8 +18,8 @@ add_library(vsgrasp_trials
   src/csv_reader.cpp
   src/network_fault_campaign.cpp)
 target_include_directories(vsgrasp_trials PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vsgrasp_trials PUBLIC vsgrasp_lcm vsgrasp_lcm_relay vsgrasp_lcmtypes CLI11::CLI11
-  PRIVATE vsgrasp_sim_scenario vsgrasp_base)
+target_link_libraries(vsgrasp_trials PUBLIC vsgrasp_lcm vsgrasp_lcm_relay vsgrasp_lcmtypes vsgrasp_process CLI11::CLI11
+  PRIVATE vsgrasp_sim_scenario vsgrasp_base vsgrasp_report fmt::fmt)
 
 add_executable(vsgrasp-trials src/main.cpp)
 target_link_libraries(vsgrasp-trials PRIVATE vsgrasp_trials)

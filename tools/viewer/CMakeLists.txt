@@ -10,7 +10,6 @@ add_library(vsgrasp_viewer
   src/viewer_inputs.cpp)
 target_include_directories(vsgrasp_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vsgrasp_viewer PUBLIC vsgrasp_lcm vsgrasp_lcmtypes ${OpenCV_LIBS} ${VISP_LIBRARIES}
-  PRIVATE vsgrasp_vision vsgrasp_files vsgrasp_base)
+  PRIVATE vsgrasp_vision vsgrasp_files vsgrasp_base fmt::fmt)
 add_executable(vsgrasp-viewer src/main.cpp)
 target_link_libraries(vsgrasp-viewer PRIVATE vsgrasp_viewer vsgrasp_grasp_offset vsgrasp_files CLI11::CLI11)
-target_compile_definitions(vsgrasp-viewer PRIVATE VSGRASP_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")

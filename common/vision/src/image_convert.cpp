@@ -5,6 +5,7 @@
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <visp3/core/vpImageConvert.h>
 
 namespace vsgrasp {
 
@@ -180,41 +181,21 @@ image_t from_mat(const cv::Mat& mat, int32_t fmt, int64_t utime, int jpeg_qualit
   return img;
 }
 
-void to_vp(const image_t& img, vpImage<unsigned char>& out) {
-  cv::Mat g = to_gray_mat(img);
-  out.resize(static_cast<unsigned>(g.rows), static_cast<unsigned>(g.cols));
-  for (int r = 0; r < g.rows; ++r)
-    std::memcpy(out[static_cast<unsigned>(r)], g.ptr(r), static_cast<std::size_t>(g.cols));
-}
+// ViSP's vpImageConvert between cv::Mat and vpImage: grey as it is, BGR to
+// RGBa with the default alpha, and back.
+void to_vp(const image_t& img, vpImage<unsigned char>& out) { vpImageConvert::convert(to_gray_mat(img), out); }
 
-void to_vp(const image_t& img, vpImage<vpRGBa>& out) {
-  cv::Mat bgr = to_bgr_mat(img);
-  out.resize(static_cast<unsigned>(bgr.rows), static_cast<unsigned>(bgr.cols));
-  for (int r = 0; r < bgr.rows; ++r) {
-    const uint8_t* src = bgr.ptr(r);
-    vpRGBa* dst = out[static_cast<unsigned>(r)];
-    for (int c = 0; c < bgr.cols; ++c)
-      dst[c] = vpRGBa(src[3 * c + 2], src[3 * c + 1], src[3 * c], vpRGBa::alpha_default);
-  }
-}
+void to_vp(const image_t& img, vpImage<vpRGBa>& out) { vpImageConvert::convert(to_bgr_mat(img), out); }
 
 image_t from_vp(const vpImage<unsigned char>& img, int32_t fmt, int64_t utime, int jpeg_quality) {
-  cv::Mat m(static_cast<int>(img.getHeight()), static_cast<int>(img.getWidth()), CV_8UC1,
-            const_cast<unsigned char*>(img.bitmap));
+  cv::Mat m;
+  vpImageConvert::convert(img, m, false);  // a header over the bitmap: from_mat copies
   return from_mat(m, fmt, utime, jpeg_quality);
 }
 
 image_t from_vp(const vpImage<vpRGBa>& img, int32_t fmt, int64_t utime, int jpeg_quality) {
-  cv::Mat bgr(static_cast<int>(img.getHeight()), static_cast<int>(img.getWidth()), CV_8UC3);
-  for (unsigned r = 0; r < img.getHeight(); ++r) {
-    uint8_t* dst = bgr.ptr(static_cast<int>(r));
-    const vpRGBa* src = img[r];
-    for (unsigned c = 0; c < img.getWidth(); ++c) {
-      dst[3 * c] = src[c].B;
-      dst[3 * c + 1] = src[c].G;
-      dst[3 * c + 2] = src[c].R;
-    }
-  }
+  cv::Mat bgr;
+  vpImageConvert::convert(img, bgr);
   return from_mat(bgr, fmt, utime, jpeg_quality);
 }
 

@@ -1,7 +1,7 @@
 #include "vsgrasp/hand_tracker/dot2_plate_detector.hpp"
 
-#include <cstring>
 #include <visp3/core/vpImage.h>
+#include <visp3/core/vpImageConvert.h>
 
 namespace vsgrasp::hand {
 
@@ -13,8 +13,8 @@ std::vector<Eigen::Vector3d> Dot2PlateDetector::object_points() const {
 
 PlateObservation Dot2PlateDetector::detect(const cv::Mat& gray, const std::vector<cv::Point2d>& hints) {
   PlateObservation obs;
-  vpImage<unsigned char> I(static_cast<unsigned>(gray.rows), static_cast<unsigned>(gray.cols));
-  for (int r = 0; r < gray.rows; ++r) std::memcpy(I[static_cast<unsigned>(r)], gray.ptr(r), static_cast<std::size_t>(gray.cols));
+  vpImage<unsigned char> I;
+  vpImageConvert::convert(gray, I);
   if (tracking_ && hints.size() == dots_.size()) {
     try {
       for (auto& d : dots_) d.track(I);

@@ -3,12 +3,13 @@
 // newest image processed when frames queue up. Offline: --images or --video
 // with --camera writes a CSV of per-frame detections and poses.
 #include <cstdio>
-#include <iomanip>
 #include <opencv2/imgproc.hpp>
 
+#include "vsgrasp/base/data_paths.hpp"
 #include "vsgrasp/base/log.hpp"
 #include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/camera/offline_frames.hpp"
+#include "vsgrasp/camera/tracked_pose_csv.hpp"
 #include "vsgrasp/files/config.hpp"
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
 #include "vsgrasp/image_loop/newest_image_loop.hpp"
@@ -23,30 +24,6 @@ using namespace vsgrasp::hand;
 
 namespace {
 
-void write_csv_header(std::ostream& os) {
-  os << "frame,source,status,reason,reprojection_px,tx,ty,tz,qw,qx,qy,qz";
-  for (int i = 0; i < 4; ++i) os << ",u" << i << ",v" << i;
-  os << ",processing_us\n";
-}
-
-void write_csv_row(std::ostream& os, long frame, const std::string& source, const tracked_pose_t& m) {
-  std::string reason = m.reason;
-  for (char& c : reason)
-    if (c == ',' || c == '"') c = ';';
-  os << frame << "," << source << "," << (m.status == tracked_pose_t::STATUS_TRACKING ? "TRACKING" : "LOST") << ","
-     << reason << "," << std::setprecision(6) << m.reprojection_error;
-  for (double v : m.pose.translation) os << "," << std::setprecision(9) << v;
-  for (double v : m.pose.quaternion) os << "," << std::setprecision(9) << v;
-  for (int i = 0; i < 4; ++i) {
-    if (i < m.nmarkers && m.status == tracked_pose_t::STATUS_TRACKING)
-      os << "," << std::setprecision(8) << m.markers[static_cast<std::size_t>(i)].u << ","
-         << m.markers[static_cast<std::size_t>(i)].v;
-    else
-      os << ",,";
-  }
-  os << "," << m.processing_us << "\n";
-}
-
 int run_offline(HandTracker& tracker, const std::string& images, const std::string& video, const std::string& csv) {
   std::string why;
   auto os = camera::open_csv(csv, &why);
@@ -54,7 +31,7 @@ int run_offline(HandTracker& tracker, const std::string& images, const std::stri
     log_error(why);
     return 2;
   }
-  write_csv_header(*os);
+  camera::TrackedPoseCsv rows(*os, "reprojection_px", 4);
   long n = 0, tracked = 0;
   const bool ok = camera::for_each_offline_frame(images, video, [&](const camera::OfflineFrame& f) {
     tracked_pose_t m;
@@ -69,7 +46,7 @@ int run_offline(HandTracker& tracker, const std::string& images, const std::stri
       m = tracker.process(f.gray, f.index);
     }
     if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
-    write_csv_row(*os, f.index, f.name, m);
+    rows.write(f.index, f.name, m);
     ++n;
   }, &why);
   if (!ok) {
@@ -87,7 +64,7 @@ int main(int argc, char** argv) {
   CommonOptions common;
   add_common_options(app, common);
   HandTrackerParams params;
-  std::string plate = std::string(VSGRASP_MODELS_DIR) + "/hand_plate.yaml", images, video, calib, csv;
+  std::string plate = models_dir() + "/hand_plate.yaml", images, video, calib, csv;
   std::string image_channel = "CAMERA_BOTTOM", out_channel = "HAND_POSE";
   app.add_option("--detector", params.detector, "roundel, qr or dot2")->check(CLI::IsMember({"roundel", "qr", "dot2"}))->capture_default_str();
   app.add_option("--plate", plate, "marker plate layout (models/hand_plate.yaml)")->capture_default_str();

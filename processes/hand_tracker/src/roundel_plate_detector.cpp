@@ -17,15 +17,15 @@ std::vector<MarkerCandidate> as_candidates(const std::vector<Roundel>& rs) {
 }
 
 // The ellipse of a circle of radius r under the linear map L: its semi-axes
-// are r times L's singular values, its major axis L's first left singular vector.
+// are r times L's singular values, its major axis the eigenvector of L L^T
+// with the larger eigenvalue (closed form for 2 x 2).
 struct Predicted {
   double a, b, angle;
 };
 Predicted circle_image(const Eigen::Matrix2d& L, double r) {
-  Eigen::JacobiSVD<Eigen::Matrix2d> svd(L, Eigen::ComputeFullU);
-  const Eigen::Vector2d s = svd.singularValues();
-  const Eigen::Vector2d u = svd.matrixU().col(0);
-  return {r * s[0], r * s[1], std::atan2(u.y(), u.x())};
+  const Eigen::Matrix2d M = L * L.transpose();
+  const double tr = M(0, 0) + M(1, 1), root = std::sqrt(std::max(0.0, tr * tr / 4 - M.determinant()));
+  return {r * std::sqrt(tr / 2 + root), r * std::sqrt(std::max(0.0, tr / 2 - root)), 0.5 * std::atan2(2 * M(0, 1), M(0, 0) - M(1, 1))};
 }
 
 // Whether a roundel has the ellipse predicted for it: the semi-axes within
@@ -43,18 +43,19 @@ bool ellipse_fits(const Roundel& r, const Predicted& p, double tol) {
 
 int mid_level(const Roundel& r) { return static_cast<int>(std::lround((r.black + r.white) / 2)); }
 
+std::vector<Eigen::Vector3d> roundel_centres(const HandPlateLayout& layout) {
+  std::vector<Eigen::Vector3d> o;
+  for (std::size_t i = 0; i < layout.centres.size(); ++i) o.push_back(layout.centre3(i));
+  return o;
+}
+
 }  // namespace
 
 RoundelPlateDetector::RoundelPlateDetector(const HandPlateLayout& layout, const RoundelPlateParams& params)
-    : layout_(layout), params_(params), object_(), fit_([&] {
-        std::vector<Eigen::Vector3d> o;
-        for (std::size_t i = 0; i < layout.centres.size(); ++i) o.push_back(layout.centre3(i));
-        return o;
-      }()) {
+    : layout_(layout), params_(params), object_(roundel_centres(layout)), fit_(object_) {
   RoundelParams p;
   p.inner_to_outer = layout.inner_diameter / layout.outer_diameter;
   detector_ = RoundelDetector(p);
-  for (std::size_t i = 0; i < layout_.centres.size(); ++i) object_.push_back(layout_.centre3(i));
 }
 
 std::vector<Eigen::Vector3d> RoundelPlateDetector::object_points() const { return object_; }
@@ -151,16 +152,36 @@ bool RoundelPlateDetector::complete(const cv::Mat& gray, std::vector<Roundel>& p
     if (win.area() <= 0) continue;
     searched.push_back(t.where);
     ++windows;
-    const int contrast = std::max(8, static_cast<int>(0.15 * 255));
-    for (int level : {t.threshold, t.threshold - contrast / 2, t.threshold + contrast / 2}) {
+    // Its own threshold first: between the darkest of its ring and the
+    // brightest of its disc, which blur brings towards each other (the
+    // prediction is near the centre: the disc is within a third of the
+    // ellipse of it); then steps around the three's threshold.
+    const cv::Rect ring = cv::Rect(static_cast<int>(t.where.x - t.ellipse.a - 2), static_cast<int>(t.where.y - t.ellipse.a - 2),
+                                   static_cast<int>(2 * t.ellipse.a + 5), static_cast<int>(2 * t.ellipse.a + 5)) & image;
+    const double d = std::max(1.0, 0.35 * t.ellipse.b);
+    const cv::Rect disc = cv::Rect(static_cast<int>(t.where.x - d), static_cast<int>(t.where.y - d), static_cast<int>(2 * d + 1),
+                                   static_cast<int>(2 * d + 1)) & image;
+    std::vector<int> levels;
+    if (ring.area() > 0 && disc.area() > 0) {
+      double lo = 0, hi = 0, unused = 0;
+      cv::minMaxLoc(gray(ring), &lo, &unused);
+      cv::minMaxLoc(gray(disc), &unused, &hi);
+      if (hi - lo > 16) levels.push_back(static_cast<int>(std::lround((lo + hi) / 2)));
+    }
+    for (int k : {0, -1, 1, -2, 2, -3, 3, -4, 4}) levels.push_back(t.threshold + 8 * k);
+    std::vector<int> done;
+    for (int level : levels) {
+      bool again = level < 8 || level > 248;
+      for (int u : done) again = again || std::abs(u - level) < 4;
+      if (again) continue;
+      done.push_back(level);
       const auto found = detector_.detect_at(gray, level, 4, win);
       std::vector<Roundel> near;
       for (const auto& r : found)
         if (std::hypot(r.u - t.where.x, r.v - t.where.y) < half && ellipse_fits(r, t.ellipse, params_.ellipse_tolerance)) near.push_back(r);
       if (!near.empty()) {
-        const std::size_t before = pool.size();
         merge(pool, near);
-        if (pool.size() > before) return true;
+        if (!layout_group(pool).empty()) return true;
       }
     }
   }

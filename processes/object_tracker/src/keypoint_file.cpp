@@ -1,8 +1,12 @@
 #include "vsgrasp/object_tracker/keypoint_file.hpp"
 
+#include "vsgrasp/base/data_paths.hpp"
+
 namespace vsgrasp::object {
 
-// VSGRASP_BOX_KEYPOINTS: set by processes/object_tracker/CMakeLists.txt.
-std::string box_keypoints_path() { return VSGRASP_BOX_KEYPOINTS; }
+// The build writes it to VSGRASP_BOX_KEYPOINTS (processes/object_tracker/CMakeLists.txt),
+// in the folder the build tree's vsgrasp-data-paths.txt calls generated_models;
+// cmake --install copies it beside the other models.
+std::string box_keypoints_path() { return generated_model_file("box_keypoints.bin"); }
 
 }  // namespace vsgrasp::object

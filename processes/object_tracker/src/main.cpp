@@ -4,12 +4,13 @@
 // newest image processed. Offline: --images or --video with --model,
 // --config, --camera (or the <camera> of a ViSP config) and --init-pose,
 // writing a CSV of per-frame pose and status.
-#include <iomanip>
 #include <opencv2/imgproc.hpp>
 
+#include "vsgrasp/base/data_paths.hpp"
 #include "vsgrasp/base/log.hpp"
 #include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/camera/offline_frames.hpp"
+#include "vsgrasp/camera/tracked_pose_csv.hpp"
 #include "vsgrasp/files/config.hpp"
 #include "vsgrasp/image_loop/newest_image_loop.hpp"
 #include "vsgrasp/lcm/cli.hpp"
@@ -37,21 +38,6 @@ std::optional<camera_info_t> camera_from_tracker_config(const std::string& xml, 
   return make_camera_info(width, height, c.get_double("px"), c.get_double("py"), c.get_double("u0"), c.get_double("v0"));
 }
 
-void csv_row(std::ostream& os, long frame, const std::string& source, const tracked_pose_t& m) {
-  std::string reason = m.reason;
-  for (char& c : reason)
-    if (c == ',' || c == '"') c = ';';
-  const char* st = m.status == tracked_pose_t::STATUS_TRACKING ? "TRACKING" : m.status == tracked_pose_t::STATUS_LOST ? "LOST" : "INITIALISING";
-  os << frame << "," << source << "," << st << "," << reason << "," << std::setprecision(6) << m.reprojection_error << ","
-     << m.nfeatures_edge << "," << m.nfeatures_klt;
-  const vpHomogeneousMatrix M = to_vp(m.pose);
-  const vpTranslationVector t = M.getTranslationVector();
-  const vpThetaUVector tu(M.getRotationMatrix());
-  for (int i = 0; i < 3; ++i) os << "," << std::setprecision(9) << t[static_cast<unsigned>(i)];
-  for (int i = 0; i < 3; ++i) os << "," << std::setprecision(9) << tu[static_cast<unsigned>(i)];
-  os << "," << m.processing_us << "\n";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -59,8 +45,8 @@ int main(int argc, char** argv) {
   CommonOptions common;
   add_common_options(app, common);
   ObjectTrackerParams params;
-  params.model = std::string(VSGRASP_MODELS_DIR) + "/box.cao";
-  params.config = std::string(VSGRASP_MODELS_DIR) + "/box.xml";
+  params.model = models_dir() + "/box.cao";
+  params.config = models_dir() + "/box.xml";
   std::string images, video, calib, init_pose, csv, image_channel = "CAMERA_BOTTOM", out_channel = "OBJECT_POSE";
   app.add_option("--model", params.model, "CAD model (.cao)")->capture_default_str();
   app.add_option("--config", params.config, "ViSP tracker configuration (.xml)")->capture_default_str();
@@ -121,7 +107,7 @@ int main(int argc, char** argv) {
       log_error(why);
       return 2;
     }
-    *os << "frame,source,status,reason,projection_error_deg,edge_features,klt_features,tx,ty,tz,tux,tuy,tuz,processing_us\n";
+    camera::TrackedPoseCsv rows(*os, "projection_error_deg");
     long n = 0, tracked = 0;
     std::string fatal;
     const bool ok = camera::for_each_offline_frame(images, video, [&](const camera::OfflineFrame& f) {
@@ -155,7 +141,7 @@ int main(int argc, char** argv) {
       }
       const tracked_pose_t m = tracker->process(f.gray, f.index * 33333);
       if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
-      csv_row(*os, f.index, f.name, m);
+      rows.write(f.index, f.name, m);
     }, &why);
     if (!ok || !fatal.empty()) {
       log_error(ok ? fatal : why);

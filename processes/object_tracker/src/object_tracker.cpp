@@ -5,9 +5,9 @@
 #include <visp3/gui/vpDisplayX.h>
 
 #include <chrono>
-#include <cstring>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <visp3/core/vpImageConvert.h>
 
 #include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/object_tracker/model_files.hpp"
@@ -71,8 +71,7 @@ void ObjectTracker::undistort(const cv::Mat& gray) {
   cv::Mat u;
   if (!map1_.empty()) cv::remap(gray, u, map1_, map2_, cv::INTER_LINEAR);
   else u = gray;
-  I_.resize(static_cast<unsigned>(u.rows), static_cast<unsigned>(u.cols));
-  for (int r = 0; r < u.rows; ++r) std::memcpy(I_[static_cast<unsigned>(r)], u.ptr(r), static_cast<std::size_t>(u.cols));
+  vpImageConvert::convert(u, I_);
 }
 
 void ObjectTracker::init_from_pose(const cv::Mat& gray, const vpHomogeneousMatrix& cMo) {

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <optional>
 
+#include "vsgrasp/base/data_paths.hpp"
 #include "vsgrasp/base/log.hpp"
 #include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/base_command_t.hpp"
@@ -47,9 +48,9 @@ int main(int argc, char** argv) {
   CLI::App app{"vsgrasp-servo: two-stage PBVS (base, then arm) with the open-loop baseline"};
   CommonOptions common;
   add_common_options(app, common);
-  std::string config_path = VSGRASP_SERVO_CONFIG;
-  std::string model_path = std::string(VSGRASP_MODELS_DIR) + "/pepper.urdf";
-  std::string offset_path = std::string(VSGRASP_MODELS_DIR) + "/grasp_offset.yaml";
+  std::string config_path = data_file("servo.yaml");
+  std::string model_path = models_dir() + "/pepper.urdf";
+  std::string offset_path = models_dir() + "/grasp_offset.yaml";
   std::string mode;
   bool start = false;
   double pair_wait = -1;

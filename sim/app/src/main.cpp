@@ -9,15 +9,19 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <iostream>
 #include <numeric>
 #include <opencv2/highgui.hpp>
 #include <thread>
 
+#include "vsgrasp/base/data_paths.hpp"
 #include "vsgrasp/base/log.hpp"
 #include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/files/config.hpp"
 #include "vsgrasp/lcm/cli.hpp"
 #include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/report/figures.hpp"
+#include "vsgrasp/report/json_report.hpp"
 #include "vsgrasp/sim_app/simulator.hpp"
 #include "vsgrasp/vision/image_convert.hpp"
 
@@ -25,11 +29,6 @@ using namespace vsgrasp;
 using namespace vsgrasp::sim;
 
 namespace {
-
-std::string default_models_dir() {
-  const char* env = std::getenv("VSGRASP_MODELS");
-  return env && *env ? env : VSGRASP_MODELS_DIR;
-}
 
 // The simulator's outputs on their LCM channels; each image also goes to
 // on_image (the window) if given.
@@ -44,12 +43,6 @@ SimOutputs lcm_outputs(LcmNode& node, std::function<void(const image_t&)> on_ima
   out.truth = [&node](const sim_truth_t& m) { node.publish("SIM_TRUTH", m); };
   out.status = [&node](const sim_status_t& m) { node.publish("SIM_STATUS", m); };
   return out;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)))];
 }
 
 // Runs the benchmark of the issue: physics steps/s, render ms, lockstep RTF.
@@ -121,21 +114,32 @@ int run_bench(const SimulatorOptions& base_opts, const std::string& url, int fra
     stop = true;
     consumer.join();
   }
-  std::printf(
-      "{\n  \"benchmark\": \"vsgrasp-sim\",\n  \"gl_renderer\": \"%s\",\n  \"physics_dt_s\": %.6f,\n"
-      "  \"solver_iterations\": %d,\n  \"physics_steps_per_second\": %.1f,\n"
-      "  \"render_ms\": {\"median\": %.3f, \"p99\": %.3f, \"frames\": %zu, \"width\": %d, \"height\": %d,"
-      " \"includes\": \"GL render, readback, lens distortion, sensor noise\"},\n"
-      "  \"render_pinhole_ms\": {\"median\": %.3f, \"p99\": %.3f},\n"
-      "  \"lockstep\": {\"fps\": %.1f, \"frames\": %d, \"pixelformat\": \"%s\", \"wall_ms_per_frame\": %.3f,"
-      " \"real_time_factor\": %.2f, \"timeouts\": %llu},\n"
-      "  \"targets\": {\"render_ms_median_below\": 5.0, \"lockstep_rtf_at_least\": 10.0},\n"
-      "  \"met\": {\"render\": %s, \"lockstep\": %s}\n}\n",
-      sim.renderer()->gl_name().c_str(), opts.world.dt, opts.world.solver_iterations, steps_per_s,
-      percentile(render_ms, 0.5), percentile(render_ms, 0.99), render_ms.size(), opts.camera_spec.pinhole.width,
-      opts.camera_spec.pinhole.height, percentile(pinhole_ms, 0.5), percentile(pinhole_ms, 0.99), opts.fps, frames,
-      pixelformat_name(opts.pixelformat).c_str(), frame_ms, rtf, static_cast<unsigned long long>(timeouts),
-      percentile(render_ms, 0.5) < 5.0 ? "true" : "false", rtf >= 10.0 ? "true" : "false");
+  using report::percentile;
+  using report::rounded;
+  const double render_median = percentile(render_ms, 0.5);
+  report::Json j;
+  j["benchmark"] = "vsgrasp-sim";
+  j["gl_renderer"] = sim.renderer()->gl_name();
+  j["physics_dt_s"] = rounded(opts.world.dt, 6);
+  j["solver_iterations"] = opts.world.solver_iterations;
+  j["physics_steps_per_second"] = rounded(steps_per_s, 1);
+  j["render_ms"] = {{"median", rounded(render_median, 3)},
+                    {"p99", rounded(percentile(render_ms, 0.99), 3)},
+                    {"frames", render_ms.size()},
+                    {"width", opts.camera_spec.pinhole.width},
+                    {"height", opts.camera_spec.pinhole.height},
+                    {"includes", "GL render, readback, lens distortion, sensor noise"}};
+  j["render_pinhole_ms"] = {{"median", rounded(percentile(pinhole_ms, 0.5), 3)},
+                            {"p99", rounded(percentile(pinhole_ms, 0.99), 3)}};
+  j["lockstep"] = {{"fps", rounded(opts.fps, 1)},
+                   {"frames", frames},
+                   {"pixelformat", pixelformat_name(opts.pixelformat)},
+                   {"wall_ms_per_frame", rounded(frame_ms, 3)},
+                   {"real_time_factor", rounded(rtf, 2)},
+                   {"timeouts", timeouts}};
+  j["targets"] = {{"render_ms_median_below", 5.0}, {"lockstep_rtf_at_least", 10.0}};
+  j["met"] = {{"render", render_median < 5.0}, {"lockstep", rtf >= 10.0}};
+  report::write_json(std::cout, j);
   return 0;
 }
 
@@ -146,7 +150,7 @@ int main(int argc, char** argv) {
   CommonOptions common;
   add_common_options(app, common);
   SimulatorOptions opts;
-  std::string models = default_models_dir(), format = "bgr";
+  std::string models = models_dir(), format = "bgr";
   bool lockstep = false, realtime = false, no_camera = false, no_distortion = false, window = false, headless = false,
        bench = false, randomise = false, start_paused = false;
   double lockstep_timeout = 1.0, duration = 0;

@@ -1,32 +1,20 @@
 #include "vsgrasp/fault_campaign/fault_report.hpp"
 
-#include <cstdio>
+#include <cmath>
 #include <sstream>
+
+#include "vsgrasp/report/figures.hpp"
+#include "vsgrasp/report/json_report.hpp"
 
 namespace vsgrasp::fault_campaign {
 
 namespace {
 
-std::string num(double v, int precision, const char* unset = "-") {
-  if (v < 0) return unset;
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", precision, v);
-  return b;
-}
+// The trial writes -1 for a time it did not measure.
+double measured(double v) { return v < 0 ? std::nan("") : v; }
 
-std::string json_num(double v, int precision) { return v < 0 ? "null" : num(v, precision); }
-
-std::string json_str(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      o += ' ';
-      continue;
-    }
-    o += c;
-  }
-  return o + "\"";
+std::string num(double v, int precision, const std::string& unit = "", const std::string& unset = "-") {
+  return report::figure_text(measured(v), precision, unit, unset);
 }
 
 std::string md_cell(std::string s) {
@@ -40,7 +28,7 @@ std::string stopped_by(const FaultTrialResult& r) {
   if (r.recovery == "not interrupted") return "not needed (the servo went on)";
   if (!r.moving_at_kill) return "was still";
   if (r.still_after_kill_ms < 0 && r.recovery == "resumed") return "resumed before it was still";
-  std::string s = num(r.still_after_kill_ms, 0, "never") + " ms";
+  std::string s = num(r.still_after_kill_ms, 0, "ms", "never");
   if (r.watchdog_stops > 0) s += " (watchdog)";
   else if (r.servo_held) s += " (servo HOLD)";
   return s;
@@ -65,7 +53,7 @@ std::string to_markdown(const std::vector<FaultTrialResult>& results, const std:
       << num(r.back_on_bus_s, 2) << " | " << stopped_by(r) << " | "
       << (r.config.process != "servo"
               ? std::string("servo still commanding")
-              : num(r.still_after_command_ms, 0, "never") + " ms to still, " + std::to_string(r.watchdog_stops) +
+              : num(r.still_after_command_ms, 0, "ms", "never") + " to still, " + std::to_string(r.watchdog_stops) +
                     " watchdog stops")
       << " | " << (r.servo_held ? num(r.hold_after_kill_ms, 0) : std::string(r.config.process == "servo" ? "n/a" : "no"))
       << " | " << r.recovery << " | " << num(r.recovery_s, 1) << " | " << (r.success ? "succeeded" : "failed") << ": "
@@ -91,29 +79,39 @@ std::string to_markdown(const std::vector<FaultTrialResult>& results, const std:
 }
 
 std::string to_json(const std::vector<FaultTrialResult>& results, const std::string& command_line, double wall_s) {
+  auto figure = [](double v, int precision) { return report::rounded(measured(v), precision); };
+  report::Json j;
+  j["command"] = command_line;
+  j["wall_s"] = report::rounded(wall_s, 1);
+  j["trials"] = report::Json::array();
+  for (const auto& r : results)
+    j["trials"].push_back({{"process", r.config.process},
+                           {"stage", r.config.stage},
+                           {"simulator", r.config.realtime ? "realtime" : "lockstep"},
+                           {"seed", r.config.seed},
+                           {"killed", r.killed},
+                           {"kill_robot_s", figure(r.kill_sim_s, 2)},
+                           {"respawned", r.respawned},
+                           {"respawn_s", figure(r.respawn_s, 3)},
+                           {"back_on_bus_s", figure(r.back_on_bus_s, 3)},
+                           {"moving_at_kill", r.moving_at_kill},
+                           {"still_after_kill_ms", figure(r.still_after_kill_ms, 1)},
+                           {"still_after_last_command_ms", figure(r.still_after_command_ms, 1)},
+                           {"watchdog_stops", r.watchdog_stops},
+                           {"watchdog_after_last_command_ms", figure(r.watchdog_after_command_ms, 1)},
+                           {"servo_held", r.servo_held},
+                           {"hold_after_kill_ms", figure(r.hold_after_kill_ms, 1)},
+                           {"servo_restarted", r.servo_restarted},
+                           {"back_in_stage", r.back_in_stage},
+                           {"recovery", r.recovery},
+                           {"recovery_s", figure(r.recovery_s, 2)},
+                           {"client_exit", r.client_exit},
+                           {"client_exit_after_kill_s", figure(r.client_exit_after_kill_s, 2)},
+                           {"success", r.success},
+                           {"outcome", r.outcome},
+                           {"error", r.error}});
   std::ostringstream o;
-  o << "{\n  \"command\": " << json_str(command_line) << ",\n  \"wall_s\": " << num(wall_s, 1) << ",\n  \"trials\": [\n";
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const auto& r = results[i];
-    o << "    {\"process\": " << json_str(r.config.process) << ", \"stage\": " << json_str(r.config.stage)
-      << ", \"simulator\": " << json_str(r.config.realtime ? "realtime" : "lockstep") << ", \"seed\": " << r.config.seed << ", \"killed\": " << (r.killed ? "true" : "false")
-      << ", \"kill_robot_s\": " << json_num(r.kill_sim_s, 2) << ", \"respawned\": " << (r.respawned ? "true" : "false")
-      << ", \"respawn_s\": " << json_num(r.respawn_s, 3) << ", \"back_on_bus_s\": " << json_num(r.back_on_bus_s, 3)
-      << ", \"moving_at_kill\": " << (r.moving_at_kill ? "true" : "false")
-      << ", \"still_after_kill_ms\": " << json_num(r.still_after_kill_ms, 1)
-      << ", \"still_after_last_command_ms\": " << json_num(r.still_after_command_ms, 1)
-      << ", \"watchdog_stops\": " << r.watchdog_stops
-      << ", \"watchdog_after_last_command_ms\": " << json_num(r.watchdog_after_command_ms, 1)
-      << ", \"servo_held\": " << (r.servo_held ? "true" : "false")
-      << ", \"hold_after_kill_ms\": " << json_num(r.hold_after_kill_ms, 1)
-      << ", \"servo_restarted\": " << (r.servo_restarted ? "true" : "false")
-      << ", \"back_in_stage\": " << (r.back_in_stage ? "true" : "false") << ", \"recovery\": " << json_str(r.recovery)
-      << ", \"recovery_s\": " << json_num(r.recovery_s, 2) << ", \"client_exit\": " << r.client_exit
-      << ", \"client_exit_after_kill_s\": " << json_num(r.client_exit_after_kill_s, 2)
-      << ", \"success\": " << (r.success ? "true" : "false") << ", \"outcome\": " << json_str(r.outcome)
-      << ", \"error\": " << json_str(r.error) << "}" << (i + 1 < results.size() ? "," : "") << "\n";
-  }
-  o << "  ]\n}\n";
+  report::write_json(o, j);
   return o.str();
 }
 

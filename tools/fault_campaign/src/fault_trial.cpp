@@ -19,10 +19,10 @@
 #include "vsgrasp/joint_command_t.hpp"
 #include "vsgrasp/joint_state_t.hpp"
 #include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/process/child_process.hpp"
 #include "vsgrasp/servo_status_t.hpp"
 #include "vsgrasp/sim_status_t.hpp"
 #include "vsgrasp/tracked_pose_t.hpp"
-#include "vsgrasp/trials/child_process.hpp"
 
 namespace vsgrasp::fault_campaign {
 
@@ -62,13 +62,6 @@ const std::set<std::string>& moving_joints() {
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 // "exited with N" -> N; killed by a signal -> 128 + N; else -1.
-int exit_code_of(const std::string& status_text) {
-  const std::string e = "exited with ", k = "killed by signal ";
-  if (status_text.rfind(e, 0) == 0) return std::atoi(status_text.c_str() + e.size());
-  if (status_text.rfind(k, 0) == 0) return 128 + std::atoi(status_text.c_str() + k.size());
-  return -1;
-}
-
 std::string last_grasp_line(const std::string& file) {
   std::ifstream in(file);
   std::string line, last;
@@ -232,7 +225,7 @@ FaultTrialResult run_fault_trial(const FaultTrialConfig& cfg) {
     pm_argv.push_back("--start");
     pm_argv.push_back(p);
   }
-  trials::ChildProcess procman("vsgrasp-procman", pm_argv, cfg.run_dir + "/procman.log");
+  process::ChildProcess procman(pm_argv, process::ChildOptions::logged_to(cfg.run_dir + "/procman.log"));
   std::string why;
   if (!procman.start(&why)) {
     r.error = "procman: " + why;
@@ -253,11 +246,10 @@ FaultTrialResult run_fault_trial(const FaultTrialConfig& cfg) {
     procman.stop(15.0, SIGINT);
     return r;
   }
-  trials::ChildProcess client("vsgrasp-grasp",
-                              {cfg.bin_dir + "/vsgrasp-grasp", "--reset", "--seed", std::to_string(cfg.seed),
-                               "--timeout", std::to_string(static_cast<int>(cfg.trial_timeout_s)), "--lcm-url",
-                               cfg.lcm_url},
-                              cfg.run_dir + "/grasp.log");
+  process::ChildProcess client({cfg.bin_dir + "/vsgrasp-grasp", "--reset", "--seed", std::to_string(cfg.seed),
+                                "--timeout", std::to_string(static_cast<int>(cfg.trial_timeout_s)), "--lcm-url",
+                                cfg.lcm_url},
+                               process::ChildOptions::logged_to(cfg.run_dir + "/grasp.log"));
   if (!client.start(&why)) {
     r.error = "vsgrasp-grasp: " + why;
     procman.stop(15.0, SIGINT);
@@ -288,7 +280,7 @@ FaultTrialResult run_fault_trial(const FaultTrialConfig& cfg) {
     client.stop(3.0, SIGINT);
     r.outcome = "client still running after " + std::to_string(static_cast<int>(cfg.trial_timeout_s)) + " s";
   } else {
-    r.client_exit = exit_code_of(client.status_text());
+    r.client_exit = client.exit_code();
     if (killed) r.client_exit_after_kill_s = after_kill();
     r.outcome = last_grasp_line(cfg.run_dir + "/grasp.log");
     if (r.outcome.empty()) r.outcome = "vsgrasp-grasp " + client.status_text();

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,10 +17,14 @@
 #include <sstream>
 
 #include "process_report.hpp"
+#include "vsgrasp/base/data_paths.hpp"
 #include "vsgrasp/base/log.hpp"
 #include "vsgrasp/hostile/battery.hpp"
 #include "vsgrasp/lcm/cli.hpp"
 #include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/process/shell_quote.hpp"
+#include "vsgrasp/report/figures.hpp"
+#include "vsgrasp/report/json_report.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::hostile;
@@ -32,17 +37,12 @@ std::string command_line(int argc, char** argv) {
   std::string program = argv[0];
   const std::string cwd = std::filesystem::current_path().string() + "/";
   if (program.rfind(cwd, 0) == 0) program = program.substr(cwd.size());
-  std::string s = program;
-  for (int i = 1; i < argc; ++i) s += " " + std::string(argv[i]);
-  return s;
+  std::vector<std::string> words = {program};
+  words.insert(words.end(), argv + 1, argv + argc);
+  return process::join_command(words);
 }
 
-std::string mib(long kb) {
-  if (kb < 0) return "n/a";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f", kb / 1024.0);
-  return b;
-}
+std::string mib(long kb) { return report::figure_text(kb < 0 ? std::nan("") : kb / 1024.0, 1, "", "n/a"); }
 
 std::string join(const std::vector<std::string>& v, const char* sep) {
   std::string s;
@@ -106,9 +106,7 @@ int report_mode(const std::string& url, const std::string& md_path, const std::s
   bool all_ok = true;
 
   std::ostringstream md;
-  char secs[32];
-  std::snprintf(secs, sizeof secs, "%.0f", seconds);
-  md << "`" << cmd << "` (" << secs << " s; `./vsgrasp bench hostile` runs it):\n\n"
+  md << "`" << cmd << "` (" << report::figure_text(seconds, 0, "s") << "; `./vsgrasp bench hostile` runs it):\n\n"
      << "Every case of the hostile battery (tools/hostile) on every channel each process subscribes to, "
      << "sent over a private LCM URL to the real process, one process at a time. \"Answers\" is a valid "
      << "message sent before and after the battery and the process's answer to it. Refused counts come from "
@@ -135,31 +133,37 @@ int report_mode(const std::string& url, const std::string& md_path, const std::s
   for (std::size_t i = 0; i < results.size(); ++i) md << (i ? "; " : "") << results[i].binary << ": " << results[i].probe_name;
   md << ".\n";
 
-  std::ostringstream js;
-  js << "{\n  \"benchmark\": \"vsgrasp-hostile\",\n  \"command\": \"" << cmd << "\",\n  \"seconds\": " << secs
-     << ",\n  \"datagrams\": " << total << ",\n  \"cases\": {";
-  bool first = true;
-  for (const auto& name : case_names()) {
-    if (!per_case.count(name)) continue;
-    js << (first ? "" : ", ") << "\"" << name << "\": " << per_case[name];
-    first = false;
-  }
-  js << "},\n  \"more_oversize\": " << kMoreOversize << ",\n  \"processes\": [\n";
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const auto& r = results[i];
-    js << "    {\"process\": \"" << r.binary << "\", \"channels\": [\"" << join(r.channels, "\", \"") << "\"], \"sent\": "
-       << r.sent << ", \"sent_oversize\": " << r.sent_oversize << ", \"started\": " << (r.started ? "true" : "false")
-       << ", \"answered_before\": " << (r.answered_before ? "true" : "false")
-       << ", \"alive_after\": " << (r.alive_after ? "true" : "false")
-       << ", \"answered_after\": " << (r.answered_after ? "true" : "false") << ", \"max_rss_before_kb\": "
-       << r.hwm_before_kb << ", \"max_rss_after_kb\": " << r.hwm_after_kb << ", \"rss_before_kb\": " << r.rss_before_kb
-       << ", \"rss_after_kb\": " << r.rss_after_kb << ", \"max_rss_after_more_oversize_kb\": " << r.hwm_after_more_kb << ", \"refused_logged\": " << r.refused_logged << ", \"too_large_logged\": " << r.too_large_logged
-       << ", \"exit_code\": " << r.exit_code << "}" << (i + 1 < results.size() ? "," : "") << "\n";
-  }
-  js << "  ]\n}\n";
+  report::Json js;
+  js["benchmark"] = "vsgrasp-hostile";
+  js["command"] = cmd;
+  js["seconds"] = report::whole_number(seconds);
+  js["datagrams"] = total;
+  js["cases"] = report::Json::object();
+  for (const auto& name : case_names())
+    if (per_case.count(name)) js["cases"][name] = per_case[name];
+  js["more_oversize"] = kMoreOversize;
+  js["processes"] = report::Json::array();
+  for (const auto& r : results)
+    js["processes"].push_back({{"process", r.binary},
+                               {"channels", r.channels},
+                               {"sent", r.sent},
+                               {"sent_oversize", r.sent_oversize},
+                               {"started", r.started},
+                               {"answered_before", r.answered_before},
+                               {"alive_after", r.alive_after},
+                               {"answered_after", r.answered_after},
+                               {"max_rss_before_kb", r.hwm_before_kb},
+                               {"max_rss_after_kb", r.hwm_after_kb},
+                               {"rss_before_kb", r.rss_before_kb},
+                               {"rss_after_kb", r.rss_after_kb},
+                               {"max_rss_after_more_oversize_kb", r.hwm_after_more_kb},
+                               {"refused_logged", r.refused_logged},
+                               {"too_large_logged", r.too_large_logged},
+                               {"exit_code", r.exit_code}});
 
   std::ofstream(md_path) << md.str();
-  std::ofstream(json_path) << js.str();
+  std::ofstream json_file(json_path);
+  report::write_json(json_file, js);
   std::fputs(md.str().c_str(), stdout);
   return all_ok ? 0 : 1;
 }
@@ -175,7 +179,7 @@ int main(int argc, char** argv) {
   int repeat = 1;
   std::string md, json;
   std::string bin_dir;
-  std::string models_dir = VSGRASP_MODELS_DIR;
+  std::string models_dir = vsgrasp::models_dir();
   app.add_option("--channel", channels, "send to this channel of the contract (repeatable; default all)");
   std::vector<std::string> cases;
   app.add_option("--case", cases, "send only this case (repeatable; default all)")->check(CLI::IsMember(case_names()));

@@ -1,8 +1,6 @@
 #include "process_report.hpp"
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -17,6 +15,7 @@
 #include "vsgrasp/hostile/battery.hpp"
 #include "vsgrasp/image_t.hpp"
 #include "vsgrasp/lcm/handle_until.hpp"
+#include "vsgrasp/process/child_process.hpp"
 #include "vsgrasp/servo_control_t.hpp"
 #include "vsgrasp/servo_status_t.hpp"
 #include "vsgrasp/sim_control_t.hpp"
@@ -40,30 +39,6 @@ long proc_status_kb(pid_t pid, const std::string& key) {
   while (std::getline(f, line))
     if (line.rfind(key + ":", 0) == 0) return std::stol(line.substr(key.size() + 1));
   return -1;
-}
-
-bool alive(pid_t pid, int* exit_code) {
-  int status = 0;
-  const pid_t r = waitpid(pid, &status, WNOHANG);
-  if (r == 0) return true;
-  if (r == pid) *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return false;
-}
-
-pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid != 0) return pid;
-  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd >= 0) {
-    dup2(fd, 1);
-    dup2(fd, 2);
-    close(fd);
-  }
-  std::vector<char*> a;
-  for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-  a.push_back(nullptr);
-  execv(a[0], a.data());
-  _exit(127);
 }
 
 // A calibration and a blank image; answered by a pose of that image.
@@ -196,10 +171,22 @@ ProcessResult run_under_battery(const ProcessSpec& spec, const std::string& bin_
   LcmNode node(url);
   std::vector<std::string> argv = {bin_dir + "/" + spec.binary, "--lcm-url", url};
   argv.insert(argv.end(), spec.args.begin(), spec.args.end());
-  const pid_t pid = spawn(argv, r.log_path);
+  process::ChildOptions options;
+  options.output = process::ChildOptions::Output::File;
+  options.log_file = r.log_path;
+  options.append = false;
+  options.die_with_parent = true;
+  process::ChildProcess child(argv, options);
+  if (!child.start()) r.exit_code = 127;
+  const pid_t pid = child.pid();
+  // Running; if not, its exit code (or 128 + the signal) is kept.
+  auto alive = [&] {
+    if (child.running()) return true;
+    if (pid > 0) r.exit_code = child.exit_code();
+    return false;
+  };
   const int64_t ready_by = wall_utime() + 60000000;
-  while (wall_utime() < ready_by && read_file(r.log_path).find(spec.ready) == std::string::npos &&
-         alive(pid, &r.exit_code))
+  while (wall_utime() < ready_by && read_file(r.log_path).find(spec.ready) == std::string::npos && alive())
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   r.started = read_file(r.log_path).find(spec.ready) != std::string::npos;
   if (r.started) {
@@ -214,7 +201,7 @@ ProcessResult run_under_battery(const ProcessSpec& spec, const std::string& bin_
       }
     }
     r.answered_after = spec.probe(node, 60.0);
-    r.alive_after = alive(pid, &r.exit_code);
+    r.alive_after = alive();
     r.hwm_after_kb = proc_status_kb(pid, "VmHWM");
     r.rss_after_kb = proc_status_kb(pid, "VmRSS");
     // Does memory grow with more huge buffers? Ten more on the first channel.
@@ -224,19 +211,12 @@ ProcessResult run_under_battery(const ProcessSpec& spec, const std::string& bin_
       ++r.sent, ++r.sent_oversize;
     }
     r.answered_after = spec.probe(node, 60.0) && r.answered_after;
-    r.alive_after = alive(pid, &r.exit_code) && r.alive_after;
+    r.alive_after = alive() && r.alive_after;
     r.hwm_after_more_kb = proc_status_kb(pid, "VmHWM");
   }
-  if (alive(pid, &r.exit_code)) {
-    kill(pid, SIGTERM);
-    const int64_t end = wall_utime() + 30000000;
-    while (alive(pid, &r.exit_code) && wall_utime() < end) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (alive(pid, &r.exit_code)) {
-      kill(pid, SIGKILL);
-      int status = 0;
-      waitpid(pid, &status, 0);
-      r.exit_code = 128 + SIGKILL;
-    }
+  if (alive()) {
+    child.stop(30.0);  // SIGTERM, SIGKILL after 30 s
+    r.exit_code = child.exit_code();
   }
   const std::string log = read_file(r.log_path);
   for (const auto& ch : spec.channels) {

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "vsgrasp/report/figures.hpp"
+#include "vsgrasp/report/json_report.hpp"
+
 namespace vsgrasp::relay {
 
 ChannelCounters RelayStats::total(Side from) const {
@@ -44,57 +47,32 @@ std::string RelayStats::line(std::size_t queue_size, std::size_t queue_bytes) co
 }
 
 namespace {
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      out += b;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out;
-}
-void counters_json(std::ostream& os, const ChannelCounters& c) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "\"received\": %llu, \"sent\": %llu, \"dropped\": %llu, \"duplicated\": %llu, \"reordered\": %llu, "
-                "\"overflow\": %llu, \"publish_errors\": %llu, \"bytes\": %llu, \"mean_delay_ms\": %.3f, "
-                "\"max_delay_ms\": %.3f",
-                static_cast<unsigned long long>(c.received), static_cast<unsigned long long>(c.sent),
-                static_cast<unsigned long long>(c.dropped), static_cast<unsigned long long>(c.duplicated),
-                static_cast<unsigned long long>(c.reordered), static_cast<unsigned long long>(c.overflow),
-                static_cast<unsigned long long>(c.publish_errors), static_cast<unsigned long long>(c.bytes),
-                1e3 * c.mean_delay_s(), 1e3 * c.delay_max_s);
-  os << buf;
+report::Json counters_json(const ChannelCounters& c) {
+  return {{"received", c.received},
+          {"sent", c.sent},
+          {"dropped", c.dropped},
+          {"duplicated", c.duplicated},
+          {"reordered", c.reordered},
+          {"overflow", c.overflow},
+          {"publish_errors", c.publish_errors},
+          {"bytes", c.bytes},
+          {"mean_delay_ms", report::rounded(1e3 * c.mean_delay_s(), 3)},
+          {"max_delay_ms", report::rounded(1e3 * c.delay_max_s, 3)}};
 }
 }  // namespace
 
 void RelayStats::write_json(std::ostream& os, double wall_s) const {
-  os << "{\n  \"wall_s\": " << wall_s << ",\n  \"ignored\": " << ignored << ",\n  \"directions\": {\n";
-  bool first_side = true;
+  report::Json j;
+  j["wall_s"] = wall_s;
+  j["ignored"] = ignored;
   for (Side s : {Side::Robot, Side::Computer}) {
-    os << (first_side ? "" : ",\n") << "    \"" << (s == Side::Robot ? "robot_to_computer" : "computer_to_robot")
-       << "\": {\"total\": {";
-    first_side = false;
-    counters_json(os, total(s));
-    os << "}, \"channels\": {";
-    bool first = true;
-    for (const auto& [key, c] : counters_) {
-      if (key.first != s) continue;
-      os << (first ? "\n" : ",\n") << "      \"" << json_escape(key.second) << "\": {";
-      counters_json(os, c);
-      os << "}";
-      first = false;
-    }
-    os << "}}";
+    auto& d = j["directions"][s == Side::Robot ? "robot_to_computer" : "computer_to_robot"];
+    d["total"] = counters_json(total(s));
+    d["channels"] = report::Json::object();
+    for (const auto& [key, c] : counters_)
+      if (key.first == s) d["channels"][key.second] = counters_json(c);
   }
-  os << "\n  }\n}\n";
+  report::write_json(os, j);
 }
 
 }  // namespace vsgrasp::relay

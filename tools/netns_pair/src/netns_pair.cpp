@@ -1,9 +1,7 @@
 #include "vsgrasp/netns_pair/netns_pair.hpp"
 
 #include <dirent.h>
-#include <poll.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -14,16 +12,13 @@
 #include <sstream>
 #include <thread>
 
+#include "vsgrasp/process/child_process.hpp"
+
 namespace vsgrasp::netns {
 
 namespace {
 
 bool executable(const std::string& path) { return !path.empty() && access(path.c_str(), X_OK) == 0; }
-
-std::string trim(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ' || s.back() == '\r')) s.pop_back();
-  return s;
-}
 
 // Deletes the namespaces `<prefix>-<pid>-*` of processes that no longer run
 // (a run that crashed before its destructor).
@@ -72,44 +67,12 @@ int run_ip(const std::vector<std::string>& args, std::string* output) {
     if (output) *output = "iproute2's `ip` is not installed";
     return 127;
   }
-  int fds[2];
-  if (pipe(fds) != 0) return 127;
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(fds[0]);
-    close(fds[1]);
-    return 127;
-  }
-  if (pid == 0) {
-    dup2(fds[1], STDOUT_FILENO);
-    dup2(fds[1], STDERR_FILENO);
-    close(fds[0]);
-    close(fds[1]);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(ip.c_str()));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(ip.c_str(), argv.data());
-    _exit(127);
-  }
-  close(fds[1]);
+  std::vector<std::string> argv = {ip};
+  argv.insert(argv.end(), args.begin(), args.end());
   std::string out;
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = read(fds[0], buf, sizeof buf);
-    if (n > 0) {
-      out.append(buf, static_cast<std::size_t>(n));
-      continue;
-    }
-    if (n < 0 && errno == EINTR) continue;
-    break;
-  }
-  close(fds[0]);
-  int st = 0;
-  while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-  }
-  if (output) *output = trim(out);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+  const int code = process::run(argv, &out);
+  if (output) *output = out;
+  return code;
 }
 
 std::unique_ptr<NetnsPair> NetnsPair::create(const std::string& prefix, std::string* why) {

@@ -1,12 +1,10 @@
 #include "vsgrasp/trials/gnuplot_scripts.hpp"
 
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <sstream>
 
+#include "vsgrasp/process/child_process.hpp"
 #include "vsgrasp/servo_status_t.hpp"
 
 namespace vsgrasp::trials {
@@ -19,15 +17,6 @@ std::string gp_string(const std::string& s) {
   for (char c : s) {
     if (c == '\'') out += "''";
     else if (c != '\n') out += c;
-  }
-  return out + "'";
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
   }
   return out + "'";
 }
@@ -57,14 +46,8 @@ std::string choose_png_terminal(const std::string& out) {
 }
 
 std::string detect_png_terminal() {
-  FILE* f = popen("gnuplot -e 'set terminal' 2>&1", "r");
-  if (!f) return "";
   std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, n);
-  const int st = pclose(f);
-  if (st == -1 || !WIFEXITED(st) || WEXITSTATUS(st) != 0) return "";
+  if (process::run({"gnuplot", "-e", "set terminal"}, &out) != 0) return "";
   return choose_png_terminal(out);
 }
 
@@ -135,9 +118,7 @@ std::string velocity_plot_script(const PlotRequest& p) {
 }
 
 bool run_gnuplot(const std::string& script_file, const std::string& log_file) {
-  const std::string cmd = "gnuplot " + shell_quote(script_file) + " > " + shell_quote(log_file) + " 2>&1";
-  const int st = std::system(cmd.c_str());
-  return st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0;
+  return process::run_logged({"gnuplot", script_file}, log_file) == 0;
 }
 
 }  // namespace vsgrasp::trials

@@ -6,6 +6,7 @@
 #include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/base/log.hpp"
 #include "vsgrasp/base/shutdown.hpp"
+#include "vsgrasp/process/shell_quote.hpp"
 #include "vsgrasp/sim_scenario/scenario.hpp"
 #include "vsgrasp/tracked_pose_t.hpp"
 #include "vsgrasp/trial_result_t.hpp"
@@ -134,9 +135,10 @@ bool Job::start_processes(std::string* why) {
   }
   have_sim_ = have_servo_ = have_hand_ = have_object_ = false;
   for (const auto& c : cmds) {
-    auto p = std::make_unique<ChildProcess>(c.name, c.argv, config_.log_dir + "/" + c.name + ".log");
+    auto p = std::make_unique<process::ChildProcess>(
+        c.argv, process::ChildOptions::logged_to(config_.log_dir + "/" + c.name + ".log"), c.name);
     if (!p->start(why)) return false;
-    log_debug("job ", config_.job, ": ", join_command(c.argv));
+    log_debug("job ", config_.job, ": ", process::join_command(c.argv));
     children_.push_back(std::move(p));
   }
   std::string dead;
@@ -192,7 +194,8 @@ TrialRecord Job::run_trial(const TrialSpec& spec) {
     const std::string logger = find_binary("lcm-logger", config_.bin_dir);
     const std::string file = config_.trial_log_dir + "/trial" + std::to_string(spec.index) + ".lcmlog";
     const ProcessCommand c = logger_command(logger.empty() ? "lcm-logger" : logger, config_.url, file);
-    logger_ = std::make_unique<ChildProcess>(c.name, c.argv, config_.log_dir + "/lcm-logger.log");
+    logger_ = std::make_unique<process::ChildProcess>(
+        c.argv, process::ChildOptions::logged_to(config_.log_dir + "/lcm-logger.log"), c.name);
     std::string why;
     if (!logger_->start(&why)) log_warn("lcm-logger: ", why);
   }

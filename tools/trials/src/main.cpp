@@ -14,6 +14,7 @@
 #include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/base/log.hpp"
 #include "vsgrasp/base/shutdown.hpp"
+#include "vsgrasp/process/child_process.hpp"
 #include "vsgrasp/servo_status_t.hpp"
 #include "vsgrasp/trials/binaries.hpp"
 #include "vsgrasp/trials/csv_writer.hpp"
@@ -195,7 +196,7 @@ int main(int argc, char** argv) {
   std::vector<std::thread> threads;
   for (int j = 0; j < njobs; ++j) threads.emplace_back(worker, j);
   for (auto& t : threads) t.join();
-  kill_all_children();
+  process::kill_all_children();
   progress.finish();
 
   std::vector<TrialRecord> finished;

@@ -1,20 +1,18 @@
 #include "vsgrasp/trials/markdown_tables.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <sstream>
+
+#include "vsgrasp/report/figures.hpp"
 
 namespace vsgrasp::trials {
 
 namespace {
 
-std::string num(double v, int precision) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
-  return buf;
-}
+using report::figure_text;
 
 // A table cell: no '|' and no line break.
 std::string cell(std::string s) {
@@ -38,14 +36,12 @@ std::string method_name(const GroupSummary& g) {
 
 std::string format_rate(int successes, int n) {
   if (n <= 0) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%d of %d (%.0f%%)", successes, n, 100.0 * successes / n);
-  return buf;
+  return fmt::format("{} of {} ({:.0f}%)", successes, n, 100.0 * successes / n);
 }
 
 std::string format_mean_median(const Stats& s, int precision) {
   if (s.n == 0) return "-";
-  return num(s.mean, precision) + " (median " + num(s.median, precision) + ")";
+  return figure_text(s.mean, precision) + " (median " + figure_text(s.median, precision) + ")";
 }
 
 std::string format_causes(const std::map<std::string, int>& causes) {
@@ -75,7 +71,7 @@ void write_table1(std::ostream& os, const std::vector<GroupSummary>& groups) {
   os << "|---|---|---|---|---|\n";
   for (const auto& g : groups) {
     if (!g.sweep) continue;
-    os << "| " << num(g.linf, 3) << " | " << format_mean_median(g.final_error_mm) << " | "
+    os << "| " << figure_text(g.linf, 3) << " | " << format_mean_median(g.final_error_mm) << " | "
        << format_mean_median(g.final_error_deg) << " | " << format_mean_median(g.convergence_time) << " | "
        << format_rate(g.successes, g.n) << " |\n";
   }
@@ -87,8 +83,8 @@ void write_summary_markdown(std::ostream& os, const TrialsOptions& o, const std:
   os << "# vsgrasp trials\n\n";
   os << info.completed << " of " << info.planned << " trials run" << (info.interrupted ? " (interrupted)" : "")
      << ", seeds " << o.seed << ".." << (o.seed + o.trials - 1) << ", " << o.jobs << " job(s), "
-     << num(info.wall_seconds, 0) << " s wall, started " << info.started << ". Per-trial time-out "
-     << num(o.timeout_per_trial, 0) << " s sim. A grasp counts as a success only by the simulator's criterion "
+     << figure_text(info.wall_seconds, 0) << " s wall, started " << info.started << ". Per-trial time-out "
+     << figure_text(o.timeout_per_trial, 0) << " s sim. A grasp counts as a success only by the simulator's criterion "
      << "(box lifted 5 cm and held 2 s). Times to grasp, final errors and convergence times are over the trials "
      << "that reached GRASP; the final error is the ARM_SERVO error of the last cycle before GRASP.\n\n";
   os << "## Table 2: method comparison\n\n";

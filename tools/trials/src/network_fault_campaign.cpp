@@ -7,12 +7,14 @@
 #include <map>
 #include <sstream>
 
-#include "vsgrasp/trials/json_summary.hpp"
+#include "vsgrasp/report/figures.hpp"
+#include "vsgrasp/report/json_report.hpp"
 #include "vsgrasp/trials/trial_record.hpp"
 
 namespace vsgrasp::trials {
 
 namespace {
+using report::figure_text;
 const char* kImages = "CAMERA_BOTTOM*";
 const char* kCommands = "*_COMMAND";
 
@@ -24,12 +26,6 @@ double num(const CsvRow& r, const std::string& k) {
   } catch (const std::exception&) {
     return std::numeric_limits<double>::quiet_NaN();
   }
-}
-std::string fmt(double v, int prec) {
-  if (!std::isfinite(v)) return "-";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
 }
 }  // namespace
 
@@ -62,16 +58,26 @@ std::vector<std::string> condition_trials_argv(const std::string& trials_binary,
   return a;
 }
 
+namespace {
+// The first object named `key` in document order, at any depth.
+const report::Json* find_object(const report::Json& j, const std::string& key) {
+  if (!j.is_object() && !j.is_array()) return nullptr;
+  for (const auto& [k, v] : j.items()) {
+    if (j.is_object() && k == key && v.is_object()) return &v;
+    if (const report::Json* f = find_object(v, key)) return f;
+  }
+  return nullptr;
+}
+}  // namespace
+
 bool add_relay_channel(const std::string& json, const std::string& channel, MeasuredChannel* out) {
-  const std::string key = "\"" + channel + "\": {";
-  const std::size_t at = json.find(key);
-  if (at == std::string::npos) return false;
-  const std::size_t end = json.find('}', at);
-  const std::string body = json.substr(at + key.size(), end - at - key.size());
-  auto field = [&](const std::string& name) {
-    const std::size_t p = body.find("\"" + name + "\": ");
-    if (p == std::string::npos) return 0.0;
-    return std::atof(body.c_str() + p + name.size() + 4);
+  const report::Json doc = report::Json::parse(json, nullptr, false);
+  if (doc.is_discarded()) return false;
+  const report::Json* ch = find_object(doc, channel);
+  if (!ch) return false;
+  auto field = [&](const char* name) {
+    const auto it = ch->find(name);
+    return it != ch->end() && it->is_number() ? it->get<double>() : 0.0;
   };
   out->received += static_cast<uint64_t>(field("received"));
   out->dropped += static_cast<uint64_t>(field("dropped"));
@@ -144,52 +150,63 @@ std::string fault_table_markdown(const std::vector<ConditionResult>& results, co
   for (const auto& r : results) {
     os << "| " << r.condition.label << " | " << r.successes << " of " << r.n
        << (r.harness_errors ? " (" + std::to_string(r.harness_errors) + " not run)" : "") << " | "
-       << fmt(r.hold_mean_s, 2) << " / " << fmt(r.hold_max_s, 2) << " | " << r.trials_with_hold << " | "
+       << figure_text(r.hold_mean_s, 2) << " / " << figure_text(r.hold_max_s, 2) << " | " << r.trials_with_hold << " | "
        << r.stale_vision_commands << " | " << r.stale_commands
        << (r.stale_states.empty() ? "" : " (" + r.stale_states + ")") << " | " << r.late_commands << " | "
        << r.watchdog_stops << " | "
-       << fmt(r.time_to_grasp_mean_s, 1) << " | " << fmt(100 * r.image.loss(), 1) << "%, "
-       << fmt(r.image.mean_delay_ms(), 0) << " ms | " << fmt(100 * r.arm_command.loss(), 1) << "%, "
-       << fmt(r.arm_command.mean_delay_ms(), 0) << " ms | " << fmt(r.rtf_mean, 2) << " | " << fmt(r.load_mean, 1)
+       << figure_text(r.time_to_grasp_mean_s, 1) << " | " << figure_text(100 * r.image.loss(), 1) << "%, "
+       << figure_text(r.image.mean_delay_ms(), 0) << " ms | " << figure_text(100 * r.arm_command.loss(), 1) << "%, "
+       << figure_text(r.arm_command.mean_delay_ms(), 0) << " ms | " << figure_text(r.rtf_mean, 2) << " | " << figure_text(r.load_mean, 1)
        << " |\n";
   }
   os << "\n" << p.trials << " PBVS trials per condition, seeds " << p.seed << ".." << p.seed + p.trials - 1
      << " in every row, " << p.jobs << " jobs; faults on `CAMERA_BOTTOM*` and `*_COMMAND` through "
      << "vsgrasp-lcm-relay, simulator in real time (a real-time factor below 1 or a high load average means the "
-     << "machine could not keep up: rerun that row); campaign wall time " << fmt(wall_s / 60.0, 1) << " min.\n\n";
+     << "machine could not keep up: rerun that row); campaign wall time " << figure_text(wall_s / 60.0, 1) << " min.\n\n";
   os << "```sh\n" << command << "\n```\n";
   return os.str();
 }
 
 void write_fault_table_json(std::ostream& os, const std::vector<ConditionResult>& results, const CampaignParams& p,
                             const std::string& command, double wall_s) {
-  os << "{\n  \"benchmark\": \"network faults\",\n  \"command\": " << json_string(command) << ",\n"
-     << "  \"trials_per_condition\": " << p.trials << ",\n  \"seed\": " << p.seed << ",\n  \"jobs\": " << p.jobs
-     << ",\n  \"mode\": " << json_string(p.mode) << ",\n  \"simulator\": \"realtime\",\n"
-     << "  \"wall_seconds\": " << json_number(wall_s) << ",\n  \"conditions\": [";
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const auto& r = results[i];
-    os << (i ? ",\n" : "\n") << "    {\"name\": " << json_string(r.condition.name)
-       << ", \"label\": " << json_string(r.condition.label) << ", \"faults\": [";
-    for (std::size_t k = 0; k < r.condition.faults.size(); ++k)
-      os << (k ? ", " : "") << json_string(r.condition.faults[k]);
-    os << "], \"n\": " << r.n << ", \"successes\": " << r.successes
-       << ", \"success_rate\": " << json_number(r.n ? static_cast<double>(r.successes) / r.n : NAN)
-       << ", \"harness_errors\": " << r.harness_errors << ", \"hold_mean_s\": " << json_number(r.hold_mean_s)
-       << ", \"hold_max_s\": " << json_number(r.hold_max_s) << ", \"trials_with_hold\": " << r.trials_with_hold
-       << ", \"stale_vision_commands\": " << r.stale_vision_commands
-       << ", \"stale_commands\": " << r.stale_commands << ", \"stale_by_state\": " << json_string(r.stale_states)
-       << ", \"late_commands\": " << r.late_commands
-       << ", \"watchdog_stops\": " << r.watchdog_stops
-       << ", \"time_to_grasp_mean_s\": " << json_number(r.time_to_grasp_mean_s)
-       << ", \"image_loss\": " << json_number(r.image.loss())
-       << ", \"image_delay_ms\": " << json_number(r.image.mean_delay_ms())
-       << ", \"arm_command_loss\": " << json_number(r.arm_command.loss())
-       << ", \"arm_command_delay_ms\": " << json_number(r.arm_command.mean_delay_ms())
-       << ", \"real_time_factor\": " << json_number(r.rtf_mean) << ", \"load_average\": " << json_number(r.load_mean)
-       << ", \"wall_s\": " << json_number(r.wall_s) << "}";
+  report::Json j;
+  j["benchmark"] = "network faults";
+  j["command"] = command;
+  j["trials_per_condition"] = p.trials;
+  j["seed"] = p.seed;
+  j["jobs"] = p.jobs;
+  j["mode"] = p.mode;
+  j["simulator"] = "realtime";
+  j["wall_seconds"] = wall_s;
+  j["conditions"] = report::Json::array();
+  for (const auto& r : results) {
+    report::Json c;
+    c["name"] = r.condition.name;
+    c["label"] = r.condition.label;
+    c["faults"] = r.condition.faults;
+    c["n"] = r.n;
+    c["successes"] = r.successes;
+    c["success_rate"] = r.n ? static_cast<double>(r.successes) / r.n : NAN;
+    c["harness_errors"] = r.harness_errors;
+    c["hold_mean_s"] = r.hold_mean_s;
+    c["hold_max_s"] = r.hold_max_s;
+    c["trials_with_hold"] = r.trials_with_hold;
+    c["stale_vision_commands"] = r.stale_vision_commands;
+    c["stale_commands"] = r.stale_commands;
+    c["stale_by_state"] = r.stale_states;
+    c["late_commands"] = r.late_commands;
+    c["watchdog_stops"] = r.watchdog_stops;
+    c["time_to_grasp_mean_s"] = r.time_to_grasp_mean_s;
+    c["image_loss"] = r.image.loss();
+    c["image_delay_ms"] = r.image.mean_delay_ms();
+    c["arm_command_loss"] = r.arm_command.loss();
+    c["arm_command_delay_ms"] = r.arm_command.mean_delay_ms();
+    c["real_time_factor"] = r.rtf_mean;
+    c["load_average"] = r.load_mean;
+    c["wall_s"] = r.wall_s;
+    j["conditions"].push_back(c);
   }
-  os << "\n  ]\n}\n";
+  report::write_json(os, j);
 }
 
 }  // namespace vsgrasp::trials

@@ -17,13 +17,27 @@
 
 #include "vsgrasp/base/log.hpp"
 #include "vsgrasp/base/shutdown.hpp"
+#include "vsgrasp/process/child_process.hpp"
+#include "vsgrasp/process/shell_quote.hpp"
 #include "vsgrasp/trials/binaries.hpp"
-#include "vsgrasp/trials/child_process.hpp"
 #include "vsgrasp/trials/network_fault_campaign.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::trials;
 namespace fs = std::filesystem;
+
+namespace {
+// What the relay of each job of a condition's run measured on the image and command channels.
+void add_relay_stats(const fs::path& dir, int jobs, ConditionResult* r) {
+  for (int j = 0; j < jobs; ++j) {
+    std::ifstream f(dir / "logs" / ("job" + std::to_string(j)) / "relay_stats.json");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    add_relay_channel(ss.str(), "CAMERA_BOTTOM", &r->image);
+    add_relay_channel(ss.str(), "ARM_COMMAND", &r->arm_command);
+  }
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"vsgrasp-network-faults: PBVS trials under network faults (loss 0/5/20%, +50/+150 ms on the image "
@@ -94,13 +108,7 @@ int main(int argc, char** argv) {
         log_error(c.name, ": ", e.what());
       }
       ConditionResult r = summarise_condition(c, rows);
-      for (int j = 0; j < p.jobs; ++j) {
-        std::ifstream f(dir / "logs" / ("job" + std::to_string(j)) / "relay_stats.json");
-        std::stringstream ss;
-        ss << f.rdbuf();
-        add_relay_channel(ss.str(), "CAMERA_BOTTOM", &r.image);
-        add_relay_channel(ss.str(), "ARM_COMMAND", &r.arm_command);
-      }
+      add_relay_stats(dir, p.jobs, &r);
       r.wall_s = std::numeric_limits<double>::quiet_NaN();
       std::ifstream meta(fs::path(out) / (c.name + ".row"));
       meta >> r.wall_s >> r.load_mean;
@@ -110,9 +118,10 @@ int main(int argc, char** argv) {
     fs::remove_all(dir, ec);
     fs::create_directories(dir, ec);
     const auto argv_c = condition_trials_argv(trials_bin, c, p, dir.string());
-    log_info(c.label, ": ", join_command(argv_c));
+    log_info(c.label, ": ", process::join_command(argv_c));
     const auto c0 = std::chrono::steady_clock::now();
-    ChildProcess child(c.name, argv_c, (fs::path(out) / (c.name + ".log")).string());
+    process::ChildProcess child(argv_c, process::ChildOptions::logged_to((fs::path(out) / (c.name + ".log")).string()),
+                                c.name);
     std::string why;
     if (!child.start(&why)) {
       log_error(c.name, ": ", why);
@@ -143,13 +152,7 @@ int main(int argc, char** argv) {
     ConditionResult r = summarise_condition(c, rows);
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
     r.load_mean = load_n ? load_sum / load_n : std::numeric_limits<double>::quiet_NaN();
-    for (int j = 0; j < p.jobs; ++j) {
-      std::ifstream f(dir / "logs" / ("job" + std::to_string(j)) / "relay_stats.json");
-      std::stringstream ss;
-      ss << f.rdbuf();
-      add_relay_channel(ss.str(), "CAMERA_BOTTOM", &r.image);
-      add_relay_channel(ss.str(), "ARM_COMMAND", &r.arm_command);
-    }
+    add_relay_stats(dir, p.jobs, &r);
     log_info(c.label, ": ", r.successes, " of ", r.n, " successes, ", r.stale_vision_commands, " stale-acted commands in vision states (",
              r.stale_commands, " in all), ",
              r.wall_s, " s wall, load ", r.load_mean, " (", child.status_text(), ")");

@@ -1,8 +1,9 @@
 #include "vsgrasp/trials/trial_recorder.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace vsgrasp::trials {
 
@@ -11,14 +12,6 @@ using S = servo_status_t;
 namespace {
 
 bool terminal(int8_t s) { return s == S::STATE_DONE || s == S::STATE_FAILED || s == S::STATE_STOPPED; }
-
-std::string fmt(double v, int precision = 1) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(precision);
-  os << v;
-  return os.str();
-}
 
 }  // namespace
 
@@ -174,15 +167,15 @@ void TrialRecorder::on_sim_status(const sim_status_t& m) {
     return;
   }
   if (phase_ == Phase::AwaitingVerdict && m.utime >= verdict_deadline_) {
-    finish(m.utime, "servo DONE but no SUCCESS from the simulator within " + fmt(limits_.verdict_grace_s) +
-                        " s (outcome " + outcome_name(m.grasp_outcome) + ", box lift " + fmt(m.box_lift * 1e3) +
-                        " mm, held " + fmt(m.hold_time) + " s)");
+    finish(m.utime, fmt::format("servo DONE but no SUCCESS from the simulator within {:.1f} s (outcome {}, box lift "
+                                "{:.1f} mm, held {:.1f} s)",
+                                limits_.verdict_grace_s, outcome_name(m.grasp_outcome), m.box_lift * 1e3, m.hold_time));
     return;
   }
   if (phase_ == Phase::Running && static_cast<double>(m.utime - start_sim_) * 1e-6 > limits_.timeout_s) {
     record_.timed_out = true;
-    finish(m.utime, "timeout after " + fmt(limits_.timeout_s) + " s sim in " +
-                        (servo_started_ ? state_name_ : std::string("IDLE (servo never started)")));
+    finish(m.utime, fmt::format("timeout after {:.1f} s sim in {}", limits_.timeout_s,
+                                servo_started_ ? state_name_ : std::string("IDLE (servo never started)")));
   }
 }
 

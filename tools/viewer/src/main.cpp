@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vsgrasp/base/clock.hpp"
+#include "vsgrasp/base/data_paths.hpp"
 #include "vsgrasp/base/log.hpp"
 #include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/files/config.hpp"
@@ -31,8 +32,8 @@ int main(int argc, char** argv) {
   int every = 1;
   double fps = 15, duration = 0;
   long max_frames = 0;
-  std::string model = std::string(VSGRASP_MODELS_DIR) + "/box.cao";
-  std::string grasp_offset = std::string(VSGRASP_MODELS_DIR) + "/grasp_offset.yaml";
+  std::string model = models_dir() + "/box.cao";
+  std::string grasp_offset = models_dir() + "/grasp_offset.yaml";
   PairingOptions pairing_options;
   ViewerChannels channels;
   OverlayOptions overlay;

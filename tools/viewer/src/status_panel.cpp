@@ -1,7 +1,8 @@
 #include "vsgrasp/viewer/status_panel.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <opencv2/imgproc.hpp>
 
 namespace vsgrasp::viewer {
@@ -13,12 +14,6 @@ cv::Scalar status_colour(int8_t s) {
   return s == tracked_pose_t::STATUS_TRACKING ? kGreen : s == tracked_pose_t::STATUS_INITIALISING ? kOrange : kRed;
 }
 
-std::string fmt(const char* f, double a) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, a);
-  return b;
-}
-
 std::string tracker_text(const char* what, const std::optional<tracked_pose_t>& p, bool object) {
   if (!p) return std::string(what) + " -";
   std::string s = std::string(what) + " " + tracked_status_name(p->status);
@@ -27,9 +22,9 @@ std::string tracker_text(const char* what, const std::optional<tracked_pose_t>& 
     return s;
   }
   if (object)
-    s += fmt(" proj %.1f deg", p->reprojection_error) + " " + std::to_string(p->nfeatures_edge) + "e+" + std::to_string(p->nfeatures_klt) + "k";
+    s += fmt::format(" proj {:.1f} deg {}e+{}k", p->reprojection_error, p->nfeatures_edge, p->nfeatures_klt);
   else
-    s += fmt(" %.2f px", p->reprojection_error) + " " + std::to_string(p->nmarkers) + " markers";
+    s += fmt::format(" {:.2f} px {} markers", p->reprojection_error, p->nmarkers);
   return s;
 }
 }  // namespace
@@ -54,17 +49,17 @@ std::string servo_stage_name(int8_t stage) {
 
 std::vector<PanelLine> panel_lines(const PairedFrame& f) {
   std::vector<PanelLine> out;
-  std::string head = fmt("t %.3f s", static_cast<double>(f.utime) * 1e-6);
+  std::string head = fmt::format("t {:.3f} s", static_cast<double>(f.utime) * 1e-6);
   out.push_back({head, kWhite});
   out.push_back({tracker_text("OBJECT", f.object, true), f.object ? status_colour(f.object->status) : kGrey});
   out.push_back({tracker_text("HAND", f.hand, false), f.hand ? status_colour(f.hand->status) : kGrey});
   if (f.servo) {
     const servo_status_t& s = *f.servo;
-    std::string t = "SERVO " + (s.state_name.empty() ? std::to_string(s.state) : s.state_name) + " stage " +
-                    servo_stage_name(s.stage) + fmt(" |e| %.1f mm", s.error_translation * 1000) +
-                    fmt(" %.1f deg", s.error_rotation * 180 / M_PI) + fmt(" gain %.3f", s.gain) +
-                    " it " + std::to_string(s.iteration);
-    if (!f.servo_exact) t += fmt(" (%.0f ms before)", static_cast<double>(f.utime - s.source_utime) * 1e-3);
+    std::string t = fmt::format("SERVO {} stage {} |e| {:.1f} mm {:.1f} deg gain {:.3f} it {}",
+                                s.state_name.empty() ? std::to_string(s.state) : s.state_name,
+                                servo_stage_name(s.stage), s.error_translation * 1000, s.error_rotation * 180 / M_PI,
+                                s.gain, s.iteration);
+    if (!f.servo_exact) t += fmt::format(" ({:.0f} ms before)", static_cast<double>(f.utime - s.source_utime) * 1e-3);
     const bool bad = s.state == servo_status_t::STATE_FAILED || s.state == servo_status_t::STATE_STOPPED;
     out.push_back({t, bad ? kRed : kWhite});
     if (bad && !s.failure_reason.empty()) out.push_back({"  " + s.failure_reason.substr(0, 70), kRed});

@@ -31,8 +31,11 @@ struct HandTrackerParams {
   // Without a trusted last pose, the better branch's residual must be this
   // many times below the other's to be published.
   double ambiguity_ratio = 3.0;
-  // Residuals are compared from this floor up (the centres' own noise, px).
-  double residual_floor_px = 0.03;
+  // Residuals are compared from this floor up (the centres' own noise, px:
+  // on the robustness benchmark's renders the right pose's residual is
+  // 0.006 px at the median and under 0.015 px in 9 frames in 10; at 0.03
+  // one working-range frame in 100 was refused as ambiguous at low tilt).
+  double residual_floor_px = 0.015;
   // Two branches closer than this are the same pose for the servo.
   double harmless_separation_deg = 4.0;
   // The best marker ordering's residual must be this many times below the

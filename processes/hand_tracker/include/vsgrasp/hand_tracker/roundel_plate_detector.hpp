@@ -47,7 +47,9 @@ class RoundelPlateDetector : public PlateDetector {
   // Adds the roundels of `more` not already in `pool` (same centre).
   static void merge(std::vector<Roundel>& pool, const std::vector<Roundel>& more);
   // The 3-of-4 completion: roundels in the window where the layout puts the
-  // missing marker of a fitting triple, at the triple's own threshold.
+  // missing marker of a triple that fits it (ellipse sizes and orientation
+  // from the triple's affine map), at the window's own threshold and at
+  // steps around the triple's. True once the pool holds a group that fits.
   bool complete(const cv::Mat& gray, std::vector<Roundel>& pool);
 
   HandPlateLayout layout_;

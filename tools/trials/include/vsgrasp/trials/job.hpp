@@ -14,11 +14,11 @@
 #include <vector>
 
 #include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/process/child_process.hpp"
 #include "vsgrasp/servo_control_t.hpp"
 #include "vsgrasp/servo_status_t.hpp"
 #include "vsgrasp/sim_control_t.hpp"
 #include "vsgrasp/sim_status_t.hpp"
-#include "vsgrasp/trials/child_process.hpp"
 #include "vsgrasp/trials/fault_link.hpp"
 #include "vsgrasp/trials/trial_recorder.hpp"
 
@@ -87,8 +87,8 @@ class Job {
 
   JobConfig config_;
   std::unique_ptr<LcmNode> node_;
-  std::vector<std::unique_ptr<ChildProcess>> children_;
-  std::unique_ptr<ChildProcess> logger_;
+  std::vector<std::unique_ptr<process::ChildProcess>> children_;
+  std::unique_ptr<process::ChildProcess> logger_;
   TrialRecorder* recorder_ = nullptr;
   bool need_restart_ = false;
   bool have_sim_ = false, have_servo_ = false, have_hand_ = false, have_object_ = false;

@@ -2,6 +2,7 @@
 // summary.json: the configuration, then per mode (the main comparison) and
 // per swept linf value: n, successes, success_rate, time_to_grasp mean and
 // median, final error mean in mm and deg, the failure-cause histogram.
+// Written with nlohmann-json: NaN (no value) as null.
 #include <ostream>
 #include <string>
 #include <vector>
@@ -10,9 +11,6 @@
 #include "vsgrasp/trials/summary.hpp"
 
 namespace vsgrasp::trials {
-
-std::string json_string(const std::string& s);
-std::string json_number(double v);  // "null" for NaN / inf
 
 struct CampaignInfo {
   int planned = 0;          // trials in the plan
