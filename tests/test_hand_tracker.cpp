@@ -250,6 +250,27 @@ TEST(HandTracker, FindsTheFourthRoundelWhenBlurHidesItAtTheThresholdOfTheOthers)
   EXPECT_LT(rotation_distance(cMh_of(m), true_cMh(cMm)), 1.5 * M_PI / 180);
 }
 
+TEST(HandTracker, WhileThePlateStaysAwayTheWholeSearchRunsEveryFewFrames) {
+  // No plate: the first frame gets every pass, then (the hand out of view)
+  // one frame in 4; reset() makes the next frame a first one again.
+  HandTracker tr(layout());
+  tr.set_camera(pinhole());
+  const auto& det = static_cast<const RoundelPlateDetector&>(tr.detector());
+  const RoundelPlateParams defaults;
+  cv::Mat empty(480, 640, CV_8UC1, cv::Scalar(120));
+  cv::circle(empty, cv::Point(200, 200), 12, cv::Scalar(20), 5, cv::LINE_AA);  // one ring: not a plate
+  std::vector<int> passes;
+  for (int f = 0; f < 9; ++f) {
+    EXPECT_EQ(tr.process(empty, f).status, tracked_pose_t::STATUS_LOST);
+    passes.push_back(det.passes());
+  }
+  tr.reset();
+  tr.process(empty, 9);
+  passes.push_back(det.passes());
+  const int full = defaults.max_passes;
+  EXPECT_EQ(passes, (std::vector<int>{full, 1, 1, 1, full, 1, 1, 1, full, full}));
+}
+
 TEST(HandTracker, QrAndDot2BaselinesFindAnEasyPlate) {
   const vpHomogeneousMatrix cMm = plate_facing(0.01, 0.0, 0.3, 0.2, 0.4);
   for (const std::string det : {"qr", "dot2"}) {

@@ -30,13 +30,18 @@ void HandTracker::set_camera(const camera_info_t& info) {
   have_camera_ = true;
 }
 
-void HandTracker::reset() {
+void HandTracker::drop_track() {
   last_pose_.reset();
   last_centres_.clear();
 }
 
+void HandTracker::reset() {
+  drop_track();
+  detector_->reset();
+}
+
 tracked_pose_t HandTracker::lost(int64_t source_utime, const std::string& reason, const PlateObservation* obs) {
-  reset();
+  drop_track();
   tracked_pose_t m;
   m.utime = 0;
   m.source_utime = source_utime;

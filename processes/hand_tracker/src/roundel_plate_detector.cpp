@@ -202,7 +202,9 @@ PlateObservation RoundelPlateDetector::detect(const cv::Mat& gray, const std::ve
   };
   std::vector<Roundel> group = group_in(pool);
   found_by_ = group.empty() ? "" : "threshold";
-  if (group.empty()) {
+  // The whole search on a first frame, after a pose, and every few frames of a loss.
+  const bool full = params_.full_search_every <= 1 || lost_streak_ % params_.full_search_every == 0;
+  if (group.empty() && full) {
     // Not the plate at this threshold: more passes over the frame.
     obs.full_search = true;
     std::vector<int> tried = detector_.stats().thresholds;
@@ -288,6 +290,7 @@ PlateObservation RoundelPlateDetector::detect(const cv::Mat& gray, const std::ve
 }
 
 void RoundelPlateDetector::feedback(bool success, const PlateObservation& used) {
+  lost_streak_ = success ? 0 : lost_streak_ + 1;
   // Threshold from the roundels that made the pose.
   std::vector<Roundel> rs;
   for (const auto& m : used.markers)

@@ -60,6 +60,8 @@ class HandTracker {
   tracked_pose_t process(const image_t& image);
   // A grey frame (offline mode, tests).
   tracked_pose_t process(const cv::Mat& gray, int64_t source_utime);
+  // Forget the frames before: no last pose, and the detector searches the
+  // next frame as it would a first one.
   void reset();
   bool tracking() const { return last_pose_.has_value(); }
   const char* detector_name() const { return detector_->name(); }
@@ -69,6 +71,7 @@ class HandTracker {
 
  private:
   tracked_pose_t lost(int64_t source_utime, const std::string& reason, const PlateObservation* obs = nullptr);
+  void drop_track();  // no last pose (a frame was LOST)
   bool identify_from_last(const PlateObservation& obs, std::vector<cv::Point2d>& ordered, PoseResult& pose);
   std::vector<cv::Point2d> ring_bias(const vpHomogeneousMatrix& cMm) const;
   bool identify_full(const PlateObservation& obs, std::vector<cv::Point2d>& ordered, PoseResult& pose);

@@ -36,6 +36,8 @@ class PlateDetector {
   virtual PlateObservation detect(const cv::Mat& gray, const std::vector<cv::Point2d>& hints) = 0;
   // Whether the observation gave a pose (detectors adapt to it).
   virtual void feedback(bool success, const PlateObservation& used) { (void)success, (void)used; }
+  // Forget what the frames before taught (the next frame is searched as a first one).
+  virtual void reset() {}
 };
 
 // "roundel", "qr" or "dot2"; throws std::invalid_argument for anything else.

@@ -7,8 +7,10 @@
 // thresholds: the image's own (Otsu), the middle of the grey levels of the
 // rings found so far, then a ladder over the grey range. Then, when 3 of the
 // roundels fit the layout, a pass in the window where the layout puts the
-// fourth, at the threshold of the three. Everything found is handed to the
-// tracker, whose identification margins and pose checks still decide.
+// fourth, at the window's own threshold and around the three's. Everything
+// found is handed to the tracker, whose identification margins and pose
+// checks still decide. While the plate stays lost the whole search runs
+// every few frames only (the hand out of view costs little more than before).
 #include "vsgrasp/hand_tracker/plate_detector.hpp"
 #include "vsgrasp/hand_tracker/plate_layout_fit.hpp"
 #include "vsgrasp/hand_tracker/roundel_detector.hpp"
@@ -21,6 +23,10 @@ struct RoundelPlateParams {
   // ...and each ellipse within this fraction (+1.5 px) of the affine prediction.
   double ellipse_tolerance = 0.35;
   int max_passes = 6;           // whole-image passes in one frame, the first included
+  // While the plate stays lost (the hand out of view), the full search
+  // (max_passes and the completion) every this many frames, and in between
+  // the detector's threshold and Otsu's only, as before the plate search.
+  int full_search_every = 4;
   int threshold_spacing = 8;    // a threshold closer than this to one tried is not tried
 };
 
@@ -31,6 +37,7 @@ class RoundelPlateDetector : public PlateDetector {
   std::vector<Eigen::Vector3d> object_points() const override;
   PlateObservation detect(const cv::Mat& gray, const std::vector<cv::Point2d>& hints) override;
   void feedback(bool success, const PlateObservation& used) override;
+  void reset() override { lost_streak_ = 0; }
   const RoundelDetector& detector() const { return detector_; }
   // Passes over the last frame (1: the detector's threshold sufficed).
   int passes() const { return passes_; }
@@ -60,6 +67,7 @@ class RoundelPlateDetector : public PlateDetector {
   std::vector<Roundel> last_;
   int passes_ = 0;
   std::string found_by_;
+  int lost_streak_ = 0;  // frames without a pose since the last one
 };
 
 }  // namespace vsgrasp::hand
