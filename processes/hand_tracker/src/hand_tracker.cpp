@@ -8,6 +8,7 @@
 
 #include "vsgrasp/base/clock.hpp"
 #include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/ellipse_of_points.hpp"
 #include "vsgrasp/vision/image_convert.hpp"
 #include "vsgrasp/vision/pose_convert.hpp"
 
@@ -105,22 +106,12 @@ bool HandTracker::ellipses_agree(const PlateObservation& obs, const std::vector<
     for (const auto& m : obs.markers)
       if (m.centre == ordered[i]) c = &m;
     if (!c) continue;
-    // The outer circle's image: rim points sampled evenly in angle have the
-    // covariance a^2/2, b^2/2 along the ellipse's axes.
+    // The outer circle's image, from its rim projected with the pose.
     std::vector<Eigen::Vector3d> rim;
     const double r = layout_.outer_diameter / 2;
     for (int k = 0; k < n; ++k) rim.push_back(object_[i] + Eigen::Vector3d(r * std::cos(2 * M_PI * k / n), r * std::sin(2 * M_PI * k / n), 0));
-    const auto img = estimator_.project(rim, cMm);
-    cv::Point2d mean(0, 0);
-    for (const auto& p : img) mean += p * (1.0 / n);
-    double sxx = 0, syy = 0, sxy = 0;
-    for (const auto& p : img) {
-      sxx += (p.x - mean.x) * (p.x - mean.x) / n;
-      syy += (p.y - mean.y) * (p.y - mean.y) / n;
-      sxy += (p.x - mean.x) * (p.y - mean.y) / n;
-    }
-    const double tr = sxx + syy, root = std::sqrt(std::max(0.0, tr * tr / 4 - (sxx * syy - sxy * sxy)));
-    const double a = std::sqrt(2 * (tr / 2 + root)), b = std::sqrt(2 * std::max(0.0, tr / 2 - root));
+    const EllipseAxes axes = ellipse_of_rim_points(estimator_.project(rim, cMm));
+    const double a = axes.semi_major, b = axes.semi_minor;
     const double tol_a = params_.ellipse_tolerance * a + 1.5, tol_b = params_.ellipse_tolerance * b + 1.5;
     if (std::abs(c->semi_major - a) > tol_a || std::abs(c->semi_minor - b) > tol_b) {
       char buf[200];

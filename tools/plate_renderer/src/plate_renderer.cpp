@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/ellipse_of_points.hpp"
 
 namespace vsgrasp::bench {
 
@@ -112,18 +113,8 @@ std::vector<PlateRenderer::Ellipse> PlateRenderer::roundel_ellipses(const vpHomo
     std::vector<Eigen::Vector3d> rim;
     for (int k = 0; k < n; ++k)
       rim.push_back(layout_.centre3(i) + 0.5 * layout_.outer_diameter * Eigen::Vector3d(std::cos(2 * M_PI * k / n), std::sin(2 * M_PI * k / n), 0));
-    const auto img = project(rim, cMm);
-    cv::Point2d m(0, 0);
-    for (const auto& p : img) m += p * (1.0 / n);
-    double sxx = 0, syy = 0, sxy = 0;
-    for (const auto& p : img) {
-      sxx += (p.x - m.x) * (p.x - m.x) / n;
-      syy += (p.y - m.y) * (p.y - m.y) / n;
-      sxy += (p.x - m.x) * (p.y - m.y) / n;
-    }
-    // Rim points evenly spread in angle: covariance a^2/2, b^2/2 along the axes.
-    const double tr = sxx + syy, root = std::sqrt(std::max(0.0, tr * tr / 4 - (sxx * syy - sxy * sxy)));
-    out.push_back({std::sqrt(2 * (tr / 2 + root)), std::sqrt(2 * std::max(0.0, tr / 2 - root))});
+    const EllipseAxes axes = ellipse_of_rim_points(project(rim, cMm));
+    out.push_back({axes.semi_major, axes.semi_minor});
   }
   return out;
 }
