@@ -607,6 +607,18 @@ TEST(Job, UrlsCommandsAndMessages) {
     ASSERT_NE(at + 1, c.argv.end());
     EXPECT_DOUBLE_EQ(std::stod(*(at + 1)), 4.0);
   }
+  JobNetwork configured;
+  configured.servo_config = "/tmp/sweep_servo.yaml";
+  for (const auto& c : job_process_commands(vsgrasp::test::binary_path(""), "udpm://u", nullptr, configured)) {
+    const auto at = std::find(c.argv.begin(), c.argv.end(), "--config");
+    if (c.name != "vsgrasp-servo") {
+      EXPECT_EQ(at, c.argv.end()) << c.name;
+      continue;
+    }
+    ASSERT_NE(at, c.argv.end());
+    ASSERT_NE(at + 1, c.argv.end());
+    EXPECT_EQ(*(at + 1), "/tmp/sweep_servo.yaml");
+  }
   const auto l = logger_command("/usr/bin/lcm-logger", "udpm://u", "/tmp/t.lcmlog");
   EXPECT_EQ(l.argv[1], "--lcm-url=udpm://u");
 

@@ -28,6 +28,8 @@ PROFILES="lab,paper"
 # The seeds of every row: trial i of every group uses SEED + i.
 SEED=1000
 LATENCY_TRIALS=3
+# Table 1's ARM_SERVO time-out (s of sim time), instead of the servo's 60.
+SWEEP_ARM_TIMEOUT=150
 
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -100,8 +102,19 @@ if [ "$PAGE_ONLY" = 0 ]; then
     fi
   fi
   if wanted table1; then
+    # The paper's gains keep lambda between 0.02 and 0.1 per second: from the
+    # few centimetres ARM_SERVO starts with, the error needs about a minute to
+    # reach a millimetre, past the servo's 60 s ARM_SERVO time-out. The sweep
+    # gives ARM_SERVO SWEEP_ARM_TIMEOUT s (a copy of servo.yaml with arm_timeout
+    # set, in the campaign's folder) and each trial the time to use it.
+    mkdir -p "$RUNS"
+    sweep_config="$RUNS/table1-servo.yaml"
+    grep -v '^arm_timeout:' "$ROOT/processes/servo/servo.yaml" >"$sweep_config"
+    echo "arm_timeout: $SWEEP_ARM_TIMEOUT  # s: Table 1's sweep (tools/results/results.sh)" >>"$sweep_config"
     run_trials table1 --trials "$TRIALS" --seed "$SEED" --mode pbvs --gain 0.06,0.1,3 --sweep-linf 0.02,0.07,0.1 \
-      --sweep-only --jobs "$JOBS" --no-plots "${profile_lab[@]+"${profile_lab[@]}"}"
+      --sweep-only --jobs "$JOBS" --no-plots --servo-config "${sweep_config#"$ROOT"/}" \
+      --timeout-per-trial "$((SWEEP_ARM_TIMEOUT + 60))" "${profile_lab[@]+"${profile_lab[@]}"}"
+    cp "$sweep_config" "$RUNS/table1/servo.yaml"
   fi
   if wanted latency; then
     run_trials latency --trials "$LATENCY_TRIALS" --seed "$SEED" --mode pbvs --realtime --latency --jobs 1 --no-plots \

@@ -41,6 +41,7 @@ std::vector<ProcessCommand> job_process_commands(const std::string& bin_dir, con
   }
   if (!net.realtime && !link && net.lockstep_timeout > 0)
     wanted[0].argv.insert(wanted[0].argv.end(), {"--lockstep-timeout", std::to_string(net.lockstep_timeout)});
+  if (!net.servo_config.empty()) wanted[3].argv.insert(wanted[3].argv.end(), {"--config", net.servo_config});
   if (!link && !net.image_format.empty())
     wanted[0].argv.insert(wanted[0].argv.end(), {"--format", net.image_format});
   if (link)

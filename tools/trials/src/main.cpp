@@ -165,6 +165,7 @@ int main(int argc, char** argv) {
     c.network.realtime = o.realtime;
     c.network.image_format = o.image_format;
     c.network.lockstep_timeout = o.lockstep_timeout;
+    c.network.servo_config = o.servo_config.empty() ? "" : fs::absolute(o.servo_config).string();
     c.profile = o.profile;
     c.disturb = o.disturb_bits;
     if (o.relay) {

@@ -127,6 +127,9 @@ ParseResult parse_trials_arguments(const std::vector<std::string>& args) {
       ->capture_default_str();
   app.add_option("--lockstep-timeout", o.lockstep_timeout,
                  "wall seconds the lockstep simulator waits for the answer to a frame (default: vsgrasp-sim's, 1 s)");
+  app.add_option("--servo-config", o.servo_config,
+                 "servo settings (YAML) for every trial, passed to vsgrasp-servo --config (default: its servo.yaml)")
+      ->check(CLI::ExistingFile);
   app.add_flag("--sweep-only", o.sweep_only, "run only the --sweep-linf groups, not the main group");
   app.add_flag("--latency", o.latency,
                "record the loop's latency in wall time per stage (capture, trackers, servo) into OUT/latency.json");

@@ -47,6 +47,10 @@ struct JobNetwork {
   // for the answer to a frame (0: the simulator's default). Sanitized or very
   // loaded machines need longer than a tracker's slowest image.
   double lockstep_timeout = 0;
+  // vsgrasp-servo --config: the servo's settings file for every trial of the
+  // campaign (empty: the servo's default servo.yaml). Table 1's sweep gives
+  // the paper's slow gains a longer ARM_SERVO time-out this way.
+  std::string servo_config;
 };
 
 // vsgrasp-sim --lockstep (or --realtime), both trackers and the servo on

@@ -62,6 +62,8 @@ struct TrialsOptions {
   std::string image_format = "gray";
   // --lockstep-timeout: JobNetwork::lockstep_timeout.
   double lockstep_timeout = 0;
+  // --servo-config: JobNetwork::servo_config (checked to be a readable file).
+  std::string servo_config;
   // --disturb: the disturbances every reset asks the simulator to draw with
   // the trial's seed (parse_disturb; sim/README.md, "Disturbances").
   std::string disturb;
