@@ -344,3 +344,47 @@ TEST(TrialsJob, GrayImagesWithoutARelayBgrBehindOne) {
                 .exit_code,
             2);
 }
+
+TEST(ResultsPage, DisturbancesCountPushesByStageAndPoolTheObjectErrors) {
+  TempDir d;
+  EXPECT_NE(disturbances_section(inputs(d.path)).find("Not measured yet: the disturbance campaigns"), std::string::npos);
+  // Follow: a stage-1 push grasped, a stage-2 push grasped, a stage-2 push
+  // missed; latched: the same pushes, only the stage-1 one grasped.
+  auto pushed = [](int k, bool ok, bool stage2) {
+    TrialRecord r = trial(k, "pbvs", 1000 + k, ok, ok ? 9.0 : NAN, 1.0, 3.0);
+    r.disturbances.push_onset = 4.0;
+    (stage2 ? r.disturbances.push_hand_distance : r.disturbances.push_time) = stage2 ? 0.1 : 2.0;
+    r.disturbances.push_dx = 0.03;
+    r.disturbances.push_dy = 0.0;
+    return r;
+  };
+  std::vector<TrialRecord> follow = {pushed(0, true, false), pushed(1, true, true), pushed(2, false, true)};
+  follow[2].lost_pose_commands_arm = 2;
+  std::vector<TrialRecord> latched = {pushed(0, true, false), pushed(1, false, true), pushed(2, false, true)};
+  write_campaign(d.path / "disturb-push-follow", follow, "vsgrasp-trials --disturb push (follow)");
+  write_campaign(d.path / "disturb-push-latched", latched, "vsgrasp-trials --disturb push (latched)");
+  // The object's errors of every TRACKING image of every follow trial: 1..9 mm and 20 mm.
+  fs::create_directories(d.path / "disturb-push-follow" / "objects");
+  for (int k = 0; k < 3; ++k) {
+    std::ofstream f(d.path / "disturb-push-follow" / "objects" / ("trial" + std::to_string(k) + ".csv"));
+    f << "t_s,error_mm\n";
+    for (int i = 1; i <= 3; ++i) f << 5 + i << "," << 3 * k + i << "\n";
+    if (k == 2) f << "9,20\n";
+  }
+  const std::string s = disturbances_section(inputs(d.path));
+  EXPECT_NE(s.find("Command: `vsgrasp-trials --disturb push (follow)`"), std::string::npos) << s;
+  EXPECT_NE(s.find("| PBVS, object follow | seeds 1000..1002 | 2 of 3 (67%) | 1 of 1 (100%) | 1 of 2 (50%) | 9.0 | 0 / 2 | 0 |"),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find("| PBVS, object latched | seeds 1000..1002 | 1 of 3 (33%) | 1 of 1 (100%) | 0 of 2 (0%) |"),
+            std::string::npos)
+      << s;
+  // Pooled over 10 images: median 5 mm, 95th percentile 20 mm.
+  EXPECT_NE(s.find("| `disturb-push-follow` | every TRACKING image in ARM_SERVO | 10 | 5.0 | 20.0 | 0 | not met |"),
+            std::string::npos)
+      << s;
+  // Trial 1 is the first stage-2 push grasped: the plotted one.
+  EXPECT_NE(s.find("Trial 1 of `"), std::string::npos) << s;
+  EXPECT_NE(s.find("Not measured yet (`./vsgrasp results` runs them): `disturb-light-occluder-follow`"), std::string::npos)
+      << s;
+}

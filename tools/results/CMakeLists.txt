@@ -4,6 +4,7 @@ add_library(vsgrasp_results
   src/paper_figures.cpp
   src/campaign.cpp
   src/sections.cpp
+  src/disturbance_section.cpp
   src/figure_plots.cpp
   src/results_page.cpp)
 target_include_directories(vsgrasp_results PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

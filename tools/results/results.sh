@@ -11,6 +11,9 @@
 #   fig2        vsgrasp-hand-bench, roundel and QR plates on the same views
 #   latency     vsgrasp-trials --realtime --latency, the loop's wall-time latency per stage
 #   throughput  vsgrasp-sim --bench (the lab campaign's wall time comes from table2)
+#   disturb     vsgrasp-trials --disturb push and light,occluder, and undisturbed, lab profile, each with
+#               the servo following the object (latch_object: false) and latching it (true), same seeds;
+#               the push campaign also runs the open loop
 # The stage times and Fig. 4 / 5 come from table2's lab campaign. --trials N
 # (default 100) trials per row; --quick: 3 trials per row, a small hand bench,
 # 1 latency trial. --page-only reruns nothing. Then vsgrasp-results writes
@@ -23,7 +26,7 @@ TRIALS=100
 JOBS=2
 QUICK=0
 PAGE_ONLY=0
-ONLY="table1,table2,fig2,latency,throughput"
+ONLY="table1,table2,fig2,latency,throughput,disturb"
 PROFILES="lab,paper"
 # The seeds of every row: trial i of every group uses SEED + i.
 SEED=1000
@@ -60,7 +63,7 @@ mkdir -p "$RUNS"
 say() { printf '[results] %s\n' "$*" >&2; }
 wanted() { [[ ",$ONLY," == *",$1,"* ]]; }
 for name in ${ONLY//,/ }; do
-  case "$name" in table1|table2|fig2|latency|throughput) ;; *) echo "results.sh: no campaign '$name'" >&2; exit 2 ;; esac
+  case "$name" in table1|table2|fig2|latency|throughput|disturb) ;; *) echo "results.sh: no campaign '$name'" >&2; exit 2 ;; esac
 done
 # The profiles vsgrasp-trials offers (--profile came with the paper scenario).
 has_profiles=0
@@ -115,6 +118,27 @@ if [ "$PAGE_ONLY" = 0 ]; then
       --sweep-only --jobs "$JOBS" --no-plots --servo-config "${sweep_config#"$ROOT"/}" \
       --timeout-per-trial "$((SWEEP_ARM_TIMEOUT + 60))" "${profile_lab[@]+"${profile_lab[@]}"}"
     cp "$sweep_config" "$RUNS/table1/servo.yaml"
+  fi
+  if wanted disturb; then
+    # The two object modes of stage 2, as copies of servo.yaml with latch_object set.
+    mkdir -p "$RUNS"
+    for m in follow latched; do
+      v=false
+      [ "$m" = latched ] && v=true
+      grep -v '^latch_object:' "$ROOT/processes/servo/servo.yaml" >"$RUNS/servo-$m.yaml"
+      echo "latch_object: $v  # tools/results/results.sh: the $m campaigns" >>"$RUNS/servo-$m.yaml"
+    done
+    for m in follow latched; do
+      extra=()
+      [ "$m" = follow ] && extra=(--compare-open-loop)
+      run_trials "disturb-push-$m" --trials "$TRIALS" --seed "$SEED" --mode pbvs --disturb push --jobs "$JOBS" \
+        --no-plots --servo-config "${RUNS#"$ROOT"/}/servo-$m.yaml" "${extra[@]+"${extra[@]}"}" \
+        "${profile_lab[@]+"${profile_lab[@]}"}"
+      run_trials "disturb-light-occluder-$m" --trials "$TRIALS" --seed "$SEED" --mode pbvs --disturb light,occluder \
+        --jobs "$JOBS" --no-plots --servo-config "${RUNS#"$ROOT"/}/servo-$m.yaml" "${profile_lab[@]+"${profile_lab[@]}"}"
+      run_trials "undisturbed-$m" --trials "$TRIALS" --seed "$SEED" --mode pbvs --jobs "$JOBS" --no-plots \
+        --servo-config "${RUNS#"$ROOT"/}/servo-$m.yaml" "${profile_lab[@]+"${profile_lab[@]}"}"
+    done
   fi
   if wanted latency; then
     run_trials latency --trials "$LATENCY_TRIALS" --seed "$SEED" --mode pbvs --realtime --latency --jobs 1 --no-plots \

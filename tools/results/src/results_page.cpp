@@ -6,7 +6,7 @@
 namespace vsgrasp::results {
 
 const std::vector<std::string>& section_names() {
-  static const std::vector<std::string> names = {"table1", "table2", "stages", "fig2", "fig45", "latency", "throughput"};
+  static const std::vector<std::string> names = {"table1", "table2", "stages", "fig2", "fig45", "latency", "throughput", "disturbances"};
   return names;
 }
 
@@ -19,6 +19,7 @@ std::string render_section(const std::string& name, const ResultsInputs& in, boo
   if (name == "fig45") return fig45_section(in);
   if (name == "latency") return latency_section(in);
   if (name == "throughput") return throughput_section(in);
+  if (name == "disturbances") return disturbances_section(in);
   *known = false;
   return "";
 }

@@ -34,6 +34,9 @@ std::string fig2_section(const ResultsInputs& in);
 std::string fig45_section(const ResultsInputs& in);
 // Loop latency in real time (RUNS/latency/latency.json).
 std::string latency_section(const ResultsInputs& in);
+// The disturbances (RUNS/disturb-*, RUNS/undisturbed-*): the servo that follows the object against the one
+// that latches it, the object's error under the hand, the commands from a LOST pose, one pushed trial.
+std::string disturbances_section(const ResultsInputs& in);
 // Wall time of the lab campaign and the lockstep simulator's speed (RUNS/sim-bench/sim_bench.json).
 std::string throughput_section(const ResultsInputs& in);
 
