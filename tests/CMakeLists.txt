@@ -94,6 +94,9 @@ vsgrasp_add_test(test_camera_process SOURCES test_camera_process.cpp LIBS vsgras
 add_dependencies(test_camera_process vsgrasp-camera)
 vsgrasp_add_test(test_hand_tracker SOURCES test_hand_tracker.cpp LIBS vsgrasp_hand_tracker vsgrasp_sim_render vsgrasp_robot_model
   vsgrasp_vision)
+vsgrasp_add_test(test_hand_mbt SOURCES test_hand_mbt.cpp LIBS vsgrasp_hand_tracker vsgrasp_sim_app vsgrasp_robot_model vsgrasp_vision
+  TIMEOUT 300)
+add_dependencies(test_hand_mbt vsgrasp-make-hand-model)
 vsgrasp_add_test(test_plate_ambiguity SOURCES test_plate_ambiguity.cpp LIBS vsgrasp_hand_tracker vsgrasp_plate_renderer vsgrasp_vision
   TIMEOUT 300)
 vsgrasp_add_test(test_hand_tracker_process SOURCES test_hand_tracker_process.cpp LIBS vsgrasp_sim_scenario vsgrasp_robot_model vsgrasp_vision
@@ -106,6 +109,12 @@ vsgrasp_add_test(test_cao_composite SOURCES test_cao_composite.cpp LIBS vsgrasp_
 vsgrasp_add_test(test_object_autoinit SOURCES test_object_autoinit.cpp LIBS vsgrasp_object_tracker vsgrasp_sim_app vsgrasp_vision
   TIMEOUT 300)
 add_dependencies(test_object_autoinit vsgrasp_box_keypoints)
+vsgrasp_add_test(test_far_fix SOURCES test_far_fix.cpp LIBS vsgrasp_object_tracker vsgrasp_sim_app vsgrasp_vision
+  TIMEOUT 300)
+add_dependencies(test_far_fix vsgrasp_box_keypoints)
+# The hand mask of the object tracker (issue 17) on simulator renders.
+vsgrasp_add_test(test_object_hand_mask SOURCES test_object_hand_mask.cpp LIBS vsgrasp_object_tracker vsgrasp_sim_app vsgrasp_vision
+  vsgrasp_robot_model TIMEOUT 300)
 vsgrasp_add_test(test_viewer SOURCES test_viewer.cpp LIBS vsgrasp_viewer vsgrasp_grasp_offset vsgrasp_sim_scenario
   vsgrasp_robot_model vsgrasp_vision TIMEOUT 180)
 add_dependencies(test_viewer vsgrasp-viewer vsgrasp-sim vsgrasp-hand-tracker vsgrasp-object-tracker)
@@ -122,11 +131,14 @@ add_dependencies(test_procman_readme vsgrasp-procman vsgrasp-sim vsgrasp-hand-tr
   vsgrasp-servo vsgrasp-viewer vsgrasp-grasp)
 vsgrasp_add_test(test_servo_control SOURCES test_servo_control.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
 vsgrasp_add_test(test_servo_state_machine SOURCES test_servo_state_machine.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
+vsgrasp_add_test(test_servo_follow SOURCES test_servo_follow.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
 vsgrasp_add_test(test_servo_search SOURCES test_servo_search.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
+vsgrasp_add_test(test_far_approach SOURCES test_far_approach.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
 vsgrasp_add_test(test_servo_needs SOURCES test_servo_needs.cpp LIBS vsgrasp_servo)
 vsgrasp_add_test(test_servo_pairing SOURCES test_servo_pairing.cpp LIBS vsgrasp_servo)
 vsgrasp_add_test(test_servo_visp SOURCES test_servo_visp.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
 vsgrasp_add_test(test_trials SOURCES test_trials.cpp LIBS vsgrasp_trials nlohmann_json::nlohmann_json TIMEOUT 180)
+vsgrasp_add_test(test_trials_pose_safety SOURCES test_trials_pose_safety.cpp LIBS vsgrasp_trials)
 vsgrasp_add_test(test_trials_disturb SOURCES test_trials_disturb.cpp LIBS vsgrasp_trials vsgrasp_sim_app)
 add_dependencies(test_trials vsgrasp-trials vsgrasp-sim vsgrasp-hand-tracker vsgrasp-object-tracker vsgrasp-servo)
 vsgrasp_add_test(test_results SOURCES test_results.cpp LIBS vsgrasp_results vsgrasp_trials)

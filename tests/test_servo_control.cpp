@@ -345,6 +345,64 @@ TEST(JointLimitAvoidance, NoCorrectionOutsideTheActivationZoneOrMovingAway) {
   EXPECT_TRUE(joint_limit_avoidance(J, e, q, q1, qmin, qmax).active.empty());
 }
 
+TEST(RatesOffLimits, AClampedJointsShareGoesToTheOthers) {
+  // Two joints, one task row: joint 0 at its margin may not move up, so
+  // joint 1 takes the whole task.
+  Eigen::MatrixXd J(1, 2);
+  J << 1.0, 1.0;
+  const Eigen::VectorXd qmin = Eigen::VectorXd::Constant(2, -1.0), qmax = Eigen::VectorXd::Constant(2, 1.0);
+  Eigen::VectorXd q(2), qdot(2), v(1);
+  q << 0.9, 0.0;
+  qdot << 0.5, 0.5;
+  v << 1.0;
+  const Eigen::VectorXd r = rates_off_limits(J, v, qdot, q, qmin, qmax, 0.1, 3.0);
+  EXPECT_NEAR(r[0], 0.0, 1e-12);
+  EXPECT_NEAR(r[1], 1.0, 1e-12);
+  // Away from the limit, or moving away from it, nothing changes.
+  q[0] = 0.0;
+  EXPECT_TRUE(rates_off_limits(J, v, qdot, q, qmin, qmax, 0.1, 3.0).isApprox(qdot));
+  q[0] = 0.9;
+  qdot << -0.5, 1.5;
+  EXPECT_TRUE(rates_off_limits(J, v, qdot, q, qmin, qmax, 0.1, 3.0).isApprox(qdot));
+  // Near the margin the joint closes at most gain x (distance - margin).
+  q[0] = 0.8;
+  qdot << 0.5, 0.5;
+  EXPECT_NEAR(rates_off_limits(J, v, qdot, q, qmin, qmax, 0.1, 3.0)[0], 0.3, 1e-12);
+}
+
+TEST(RatesOffLimits, AResolvedRateMoveStaysOffTheLimitAndStillArrives) {
+  // A 3-row task on 5 joints whose minimum-norm rates drive joint 0 through
+  // its upper limit; bounded, the move keeps joint 0 margin off it and the
+  // others still bring the task to its target.
+  Eigen::MatrixXd J(3, 5);
+  J << 1.0, 0.6, 0.2, 0.0, 0.1,
+       0.3, -0.2, 0.9, 0.4, 0.0,
+       0.1, 0.5, 0.0, 0.8, 0.6;
+  const Eigen::VectorXd qmin = Eigen::VectorXd::Constant(5, -1.5), qmax = Eigen::VectorXd::Constant(5, 1.5);
+  const Eigen::Vector3d s_star(1.9, 0.2, 0.4);
+  const double dt = 1.0 / 15.0, gain = 3.0, margin = 0.06;
+  auto run = [&](bool bounded, double* max_q0, double* final_e) {
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(5);
+    q[0] = 1.0;
+    *max_q0 = q[0];
+    for (int k = 0; k < 600; ++k) {
+      const Eigen::VectorXd v = gain * (s_star - J * q);
+      Eigen::VectorXd qdot = J.completeOrthogonalDecomposition().solve(v);
+      if (bounded) qdot = rates_off_limits(J, J * qdot, qdot, q, qmin, qmax, margin, 3.0);
+      qdot = saturate_keep_direction(qdot, Eigen::VectorXd::Constant(5, 0.8));
+      q += qdot * dt;
+      *max_q0 = std::max(*max_q0, q[0]);
+    }
+    *final_e = (J * q - s_star).norm();
+  };
+  double max_free = 0, e_free = 0, max_bounded = 0, e_bounded = 0;
+  run(false, &max_free, &e_free);
+  run(true, &max_bounded, &e_bounded);
+  EXPECT_GT(max_free, qmax[0]) << "the test's task must drive joint 0 past its limit";
+  EXPECT_LE(max_bounded, qmax[0] - margin + 1e-9) << "joint 0 came within the margin of its limit";
+  EXPECT_LT(e_bounded, 1e-4) << "the other joints did not take over the task";
+}
+
 TEST(VelocitySaturation, KeepsTheDirection) {
   Eigen::VectorXd v(3), m(3);
   v << 1.0, -4.0, 0.5;

@@ -2,6 +2,8 @@
 // 0.5 px of where the published intrinsics (and distortion) put it.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -126,4 +128,92 @@ TEST(SimRender, MissingTextureIsAClearError) {
   } catch (const RenderError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/box_texture.png"), std::string::npos);
   }
+}
+
+TEST(SimRender, GrayRenderIsTheLumaOfTheColourRender) {
+  // What a GRAY camera publishes is rendered gray (the luma at read-back, the
+  // lens on one channel): the same image as the BGR render converted, to the
+  // rounding of the lens's interpolation.
+  Scenario s;
+  SimWorld world(test::pepper_model());
+  world.reset(s);
+  SceneRenderer r(test::pepper_model(), test::source_path("models/box_texture.png"),
+                  load_hand_plate_layout(test::source_path("models/hand_plate.yaml")), pepper_camera(true), 1);
+  ImageEffects clean;
+  cv::RNG rng(3);
+  cv::Mat luma;
+  cv::cvtColor(r.render(world, clean, rng), luma, cv::COLOR_BGR2GRAY);
+  const cv::Mat gray = r.render_gray(world, clean, rng);
+  ASSERT_EQ(gray.type(), CV_8UC1);
+  ASSERT_EQ(gray.size(), luma.size());
+  cv::Mat diff;
+  cv::absdiff(gray, luma, diff);
+  double max_diff = 0;
+  cv::minMaxLoc(diff, nullptr, &max_diff);
+  EXPECT_LE(max_diff, 1.0);
+  EXPECT_LT(cv::mean(diff)[0], 0.2);
+  // Sensor noise: sigma on each of B, G, R was kGrayNoiseFactor * sigma on
+  // the converted image; the gray render gets the same.
+  ImageEffects noisy;
+  noisy.noise_sigma = 2.0;
+  auto noise_sigma = [](const cv::Mat& a, const cv::Mat& b) {
+    cv::Mat d;
+    cv::subtract(a, b, d, cv::noArray(), CV_32F);
+    cv::Scalar mean, sd;
+    cv::meanStdDev(d, mean, sd);
+    return sd[0];
+  };
+  cv::Mat luma_noisy;
+  cv::cvtColor(r.render(world, noisy, rng), luma_noisy, cv::COLOR_BGR2GRAY);
+  const double from_bgr = noise_sigma(luma_noisy, luma), from_gray = noise_sigma(r.render_gray(world, noisy, rng), gray);
+  std::printf("noise on the luma: %.3f converted from BGR, %.3f rendered gray\n", from_bgr, from_gray);
+  EXPECT_NEAR(from_gray, from_bgr, 0.1 * from_bgr);
+  EXPECT_NEAR(from_bgr, kGrayNoiseFactor * 2.0, 0.15);
+}
+
+TEST(SimRender, ShadowMapIsDrawnAgainOnlyWhenTheLightOrACasterMoved) {
+  GlRenderer gl(160, 120, 1);
+  const int box = gl.add_mesh(make_box_mesh()), quad = gl.add_mesh(make_quad_mesh());
+  PinholeCamera cam;
+  cam.width = 160;
+  cam.height = 120;
+  cam.fx = cam.fy = 150;
+  cam.cx = 79.5;
+  cam.cy = 59.5;
+  // Looking down at a floor from 1 m, a 0.2 m cube on it casting a shadow.
+  Eigen::Isometry3d wMc = Eigen::Isometry3d::Identity();
+  wMc.linear() << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  wMc.translation() = Eigen::Vector3d(0, 0, 1);
+  gl.set_camera(cam, wMc);
+  gl.set_shadows(true, Eigen::Vector3d::Zero(), 1.0);
+  DrawItem floor;
+  floor.mesh = quad;
+  floor.scale = Eigen::Vector3d(2, 2, 1);
+  floor.casts_shadow = false;
+  DrawItem cube;
+  cube.mesh = box;
+  cube.scale = Eigen::Vector3d(0.2, 0.2, 0.2);
+  cube.world_M_mesh.translation() = Eigen::Vector3d(0, 0, 0.1);
+  const Eigen::Vector3d light(0.5, 0.2, 1.0);
+  gl.set_light(light, 1.0);
+  const cv::Mat a = gl.render({cube, floor});
+  EXPECT_EQ(gl.shadow_passes(), 1u);
+  const cv::Mat again = gl.render({cube, floor});
+  EXPECT_EQ(gl.shadow_passes(), 1u);
+  EXPECT_EQ(gl.shadow_passes_reused(), 1u);
+  EXPECT_EQ(cv::norm(a, again, cv::NORM_INF), 0.0);
+  // The light turned: a new map, and the shadow somewhere else.
+  gl.set_light(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()) * light, 1.0);
+  const cv::Mat turned = gl.render({cube, floor});
+  EXPECT_EQ(gl.shadow_passes(), 2u);
+  EXPECT_GT(cv::norm(a, turned, cv::NORM_L1), 1000.0);
+  // A caster moved under the same light: a new map again.
+  cube.world_M_mesh.translation().x() += 0.1;
+  gl.render({cube, floor});
+  EXPECT_EQ(gl.shadow_passes(), 3u);
+  // Without shadows the map is not used at all.
+  gl.set_shadows(false);
+  gl.render({cube, floor});
+  EXPECT_EQ(gl.shadow_passes(), 3u);
+  EXPECT_EQ(gl.shadow_passes_reused(), 1u);
 }

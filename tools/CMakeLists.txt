@@ -1,4 +1,5 @@
 add_subdirectory(make_box_model)
+add_subdirectory(make_hand_model)
 add_subdirectory(learn_box)
 add_subdirectory(netns_pair)
 add_subdirectory(plate_renderer)

@@ -21,11 +21,13 @@ add_library(vsgrasp_servo
   src/loop_latency.cpp
   src/joint_history.cpp
   src/hand_prediction.cpp
+  src/object_follow.cpp
   src/teach.cpp
   src/servo_status.cpp
   src/servo_state_machine.cpp
   src/stages/motion.cpp
   src/stages/hold.cpp
+  src/stages/follow.cpp
   src/stages/acquire.cpp
   src/stages/base_approach.cpp
   src/stages/arm_prepare.cpp

@@ -4,6 +4,10 @@
 // in the image; clean, noisy, blurred, dim, and partly occluded. For each
 // detector: detection rate, hand position and orientation error, time per
 // frame in full search and in tracking (median, p99), one thread. JSON out.
+// mbt (the hand without its plate, ViSP's model-based tracker on
+// models/hand.cao): started from the true pose put off by a prediction error
+// (10 mm and 2 deg, as the calibration error puts the joints' prediction; and
+// 30 mm and 4 deg), the same views, 0.25 to 0.5 m.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -19,6 +23,7 @@
 
 #include "vsgrasp/base/data_paths.hpp"
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
+#include "vsgrasp/hand_tracker/mbt_hand_detector.hpp"
 #include "vsgrasp/report/figures.hpp"
 #include "vsgrasp/report/json_report.hpp"
 #include "vsgrasp/sim_app/simulator.hpp"
@@ -70,7 +75,16 @@ int main(int argc, char** argv) {
   bool verbose = false;
   std::string only;
   app.add_flag("--verbose", verbose, "list the views a detector missed (stderr)");
-  app.add_option("--only", only, "run these detectors only (comma-separated: roundel,qr,dot2)");
+  app.add_option("--only", only, "run these detectors only (comma-separated: roundel,qr,dot2,mbt)");
+  std::string hand_model = models + "/hand.cao", hand_config = models + "/hand.xml", mbt_features = "edge";
+  app.add_option("--hand-model", hand_model, "mbt: the hand's .cao")->capture_default_str();
+  app.add_option("--hand-config", hand_config, "mbt: tracker settings")->capture_default_str();
+  app.add_option("--mbt-features", mbt_features, "mbt: edge or edge+klt")->capture_default_str();
+  hand::MbtHandParams mp;
+  app.add_flag("--mbt-scanline", mp.scanline_visibility, "mbt: ViSP's scan-line visibility test");
+  app.add_option("--mbt-init-range", mp.init_range_px, "mbt: edge search range from a prediction (px)")->capture_default_str();
+  app.add_option("--mbt-init-iterations", mp.init_iterations, "mbt: track() passes from a prediction")->capture_default_str();
+  app.add_option("--mbt-converged", mp.init_converged_m, "mbt: passes stop when the pose moves less (m)")->capture_default_str();
   std::string dump;
   app.add_option("--dump", dump, "write the images a detector missed in the working range to this folder");
   CLI11_PARSE(app, argc, argv);
@@ -101,6 +115,64 @@ int main(int argc, char** argv) {
                                 0.75 * reach * (2 * U(rng) - 1)),
                      d, tilt, c});
     }
+
+  // Every roundel wholly in the image, not hidden by the arm, each ring surrounded by the
+  // plate's white (for the markerless tracker: the back of the hand in view). Renders with the
+  // plate drawn, then draws it again as restore_kind.
+  auto plate_in_view = [&](const View& v, const std::string& restore_kind) {
+    bool inside = true;
+    const Eigen::Isometry3d cMm = v.wMc.inverse() * wMm;
+    cv::Mat K, D;
+    to_cv(info, K, D);
+    std::vector<cv::Point3d> rim;
+    for (std::size_t i = 0; i < layout.centres.size(); ++i)
+      for (int k = 0; k < 16; ++k) {
+        const Eigen::Vector3d p = cMm * (layout.centre3(i) + 0.5 * layout.outer_diameter *
+                                                                 Eigen::Vector3d(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8), 0));
+        rim.emplace_back(p.x(), p.y(), p.z());
+      }
+    std::vector<cv::Point2d> px;
+    cv::projectPoints(rim, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, px);
+    for (const auto& q : px) inside = inside && q.x > 2 && q.y > 2 && q.x < 637 && q.y < 477;
+    // Not hidden by the arm: the ring pixels must change when the plate is blank.
+    if (inside) {
+      sim.renderer()->set_plate_kind("blank");
+      cv::RNG r0(1);
+      cv::Mat blank = sim.renderer()->render(sim.world(), v.wMc, sim::ImageEffects(), r0), g0;
+      sim.renderer()->set_plate_kind("roundel");  // same geometry test for every plate
+      cv::RNG r1(1);
+      cv::Mat marked = sim.renderer()->render(sim.world(), v.wMc, sim::ImageEffects(), r1);
+      sim.renderer()->set_plate_kind(restore_kind);
+      std::vector<cv::Point3d> mid;
+      for (std::size_t i = 0; i < layout.centres.size(); ++i)
+        for (int k = 0; k < 16; ++k) {
+          const double rr = 0.25 * (layout.outer_diameter + layout.inner_diameter);
+          const Eigen::Vector3d p = cMm * (layout.centre3(i) + rr * Eigen::Vector3d(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8), 0));
+          mid.emplace_back(p.x(), p.y(), p.z());
+        }
+      // ...and each ring is surrounded by the plate's white (not touching
+      // the arm's silhouette): the blank plate is bright just outside it.
+      std::vector<cv::Point3d> around;
+      for (std::size_t i = 0; i < layout.centres.size(); ++i)
+        for (int k = 0; k < 16; ++k) {
+          const double rr = 0.6 * layout.outer_diameter;
+          const Eigen::Vector3d p = cMm * (layout.centre3(i) + rr * Eigen::Vector3d(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8), 0));
+          around.emplace_back(p.x(), p.y(), p.z());
+        }
+      std::vector<cv::Point2d> mpx, apx;
+      cv::projectPoints(mid, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, mpx);
+      cv::projectPoints(around, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, apx);
+      int changed = 0, white = 0;
+      for (const auto& q : mpx) {
+        const cv::Vec3b a = blank.at<cv::Vec3b>(static_cast<int>(q.y), static_cast<int>(q.x)),
+                        b = marked.at<cv::Vec3b>(static_cast<int>(q.y), static_cast<int>(q.x));
+        changed += std::abs(int(a[1]) - int(b[1])) > 40;
+      }
+      for (const auto& q : apx) white += blank.at<cv::Vec3b>(static_cast<int>(q.y), static_cast<int>(q.x))[1] > 150;
+      inside = changed >= static_cast<int>(0.9 * mpx.size()) && white == static_cast<int>(apx.size());
+    }
+    return inside;
+  };
 
   report::Json out;
   out["benchmark"] = "vsgrasp-hand-tracker";
@@ -163,59 +235,7 @@ int main(int argc, char** argv) {
       const bool ok = m.status == tracked_pose_t::STATUS_TRACKING;
       ++total[v.condition];
       // The working range: 0.2 to 0.6 m, and every roundel wholly in the image.
-      bool inside = true;
-      {
-        const Eigen::Isometry3d cMm = v.wMc.inverse() * wMm;
-        cv::Mat K, D;
-        to_cv(info, K, D);
-        std::vector<cv::Point3d> rim;
-        for (std::size_t i = 0; i < layout.centres.size(); ++i)
-          for (int k = 0; k < 16; ++k) {
-            const Eigen::Vector3d p = cMm * (layout.centre3(i) + 0.5 * layout.outer_diameter *
-                                                                     Eigen::Vector3d(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8), 0));
-            rim.emplace_back(p.x(), p.y(), p.z());
-          }
-        std::vector<cv::Point2d> px;
-        cv::projectPoints(rim, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, px);
-        for (const auto& q : px) inside = inside && q.x > 2 && q.y > 2 && q.x < 637 && q.y < 477;
-        // Not hidden by the arm: the ring pixels must change when the plate is blank.
-        if (inside) {
-          sim.renderer()->set_plate_kind("blank");
-          cv::RNG r0(1);
-          cv::Mat blank = sim.renderer()->render(sim.world(), v.wMc, sim::ImageEffects(), r0), g0;
-          sim.renderer()->set_plate_kind("roundel");  // same geometry test for every plate
-          cv::RNG r1(1);
-          cv::Mat marked = sim.renderer()->render(sim.world(), v.wMc, sim::ImageEffects(), r1);
-          sim.renderer()->set_plate_kind(sd.hand_plate);
-          std::vector<cv::Point3d> mid;
-          for (std::size_t i = 0; i < layout.centres.size(); ++i)
-            for (int k = 0; k < 16; ++k) {
-              const double rr = 0.25 * (layout.outer_diameter + layout.inner_diameter);
-              const Eigen::Vector3d p = cMm * (layout.centre3(i) + rr * Eigen::Vector3d(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8), 0));
-              mid.emplace_back(p.x(), p.y(), p.z());
-            }
-          // ...and each ring is surrounded by the plate's white (not touching
-          // the arm's silhouette): the blank plate is bright just outside it.
-          std::vector<cv::Point3d> around;
-          for (std::size_t i = 0; i < layout.centres.size(); ++i)
-            for (int k = 0; k < 16; ++k) {
-              const double rr = 0.6 * layout.outer_diameter;
-              const Eigen::Vector3d p = cMm * (layout.centre3(i) + rr * Eigen::Vector3d(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8), 0));
-              around.emplace_back(p.x(), p.y(), p.z());
-            }
-          std::vector<cv::Point2d> mpx, apx;
-          cv::projectPoints(mid, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, mpx);
-          cv::projectPoints(around, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, apx);
-          int changed = 0, white = 0;
-          for (const auto& q : mpx) {
-            const cv::Vec3b a = blank.at<cv::Vec3b>(static_cast<int>(q.y), static_cast<int>(q.x)),
-                            b = marked.at<cv::Vec3b>(static_cast<int>(q.y), static_cast<int>(q.x));
-            changed += std::abs(int(a[1]) - int(b[1])) > 40;
-          }
-          for (const auto& q : apx) white += blank.at<cv::Vec3b>(static_cast<int>(q.y), static_cast<int>(q.x))[1] > 150;
-          inside = changed >= static_cast<int>(0.9 * mpx.size()) && white == static_cast<int>(apx.size());
-        }
-      }
+      const bool inside = plate_in_view(v, sd.hand_plate);
       const bool working = v.distance >= 0.2 && v.distance <= 0.6 && v.tilt <= M_PI / 3 && inside;
       if (!ok && working && !dump.empty())
         cv::imwrite(dump + "/" + det + "_" + v.condition + "_" + std::to_string(static_cast<int>(v.distance * 100)) + "_" +
@@ -284,6 +304,126 @@ int main(int argc, char** argv) {
     }
     out["detectors"][det] = d;
     std::fprintf(stderr, "[hand-bench] %s done\n", det.c_str());
+  }
+  if (only.empty() || ("," + only + ",").find(",mbt,") != std::string::npos) {
+    // The hand without markers: the plate is not drawn.
+    sim::Scenario sd = s;
+    sd.hand_plate = "none";
+    sim.reset(sd, 1);
+    mp.model = hand_model;
+    mp.config = hand_config;
+    mp.features = mbt_features;
+    hand::MbtHandDetector mbt(mp);
+    mbt.set_camera(info);
+    std::mt19937 prng(seed + 1);
+    std::normal_distribution<double> N(0, 1);
+    // A pose off by t_off (m) in a random direction and r_off (rad) about a random axis.
+    auto off = [&](const vpHomogeneousMatrix& M, double t_off, double r_off) {
+      Eigen::Vector3d a(N(prng), N(prng), N(prng)), b(N(prng), N(prng), N(prng));
+      a = a.normalized() * t_off;
+      b = b.normalized() * r_off;
+      return vpHomogeneousMatrix(vpTranslationVector(a.x(), a.y(), a.z()), vpThetaUVector(b.x(), b.y(), b.z())) * M;
+    };
+    struct Case {
+      const char* name;
+      double t_off, r_off;
+    };
+    // prediction_exact: the tracker's own bias, started from the truth.
+    const std::vector<Case> cases = {
+        {"prediction_exact", 0, 0}, {"prediction_10mm_2deg", 0.010, 2 * M_PI / 180}, {"prediction_30mm_4deg", 0.030, 4 * M_PI / 180}};
+    report::Json d;
+    d["model"] = hand_model;
+    d["features"] = mbt_features;
+    d["range_m"] = {0.25, 0.5};
+    cv::RNG img_rng(seed);
+    std::size_t index = 0;
+    // Each view rendered once; each case starts a fresh track on it.
+    struct Sample {
+      std::map<std::string, std::vector<double>> err_mm, err_deg;
+      std::map<std::string, int> detected, total;
+      std::vector<double> init_ms, track_ms, iterations;
+      std::map<std::string, int> reasons;
+    };
+    std::map<std::string, Sample> by_case;
+    for (const View& v : set) {
+      ++index;
+      if (v.distance < 0.25 || v.distance > 0.5) continue;
+      sim::ImageEffects fx;
+      if (v.condition == "noise") fx.noise_sigma = 4.0;
+      if (v.condition == "blur") fx.blur_sigma = 1.2;
+      if (v.condition == "low_light") fx.exposure_gain = 0.35;
+      if (!plate_in_view(v, "none")) continue;  // the back of the hand in view and not hidden
+      cv::Mat bgr = sim.renderer()->render(sim.world(), v.wMc, fx, img_rng), gray;
+      cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+      if (v.condition == "occlusion") {
+        const int w = 640 / 6, x = static_cast<int>(U(rng) * (640 - w));
+        cv::rectangle(gray, cv::Rect(x, 0, w / 3, 480), cv::Scalar(40), cv::FILLED);
+      }
+      if (!dump.empty() && index % 50 == 0) cv::imwrite(dump + "/mbt_" + std::to_string(index) + ".png", gray);
+      const vpHomogeneousMatrix truth = to_vp(to_pose(Eigen::Isometry3d(v.wMc.inverse() * wMh)));
+      for (const Case& c : cases) {
+        Sample& S = by_case[c.name];
+        hand::HandPrediction pred;  // tMc = identity: tMh is the predicted cMh
+        pred.tMh = off(truth, c.t_off, c.r_off);
+        mbt.reset();
+        mbt.set_prediction(pred);
+        const auto t0 = clk::now();
+        const tracked_pose_t m = mbt.process(gray, 0);
+        S.init_ms.push_back(std::chrono::duration<double, std::milli>(clk::now() - t0).count());
+        S.iterations.push_back(mbt.iterations());
+        ++S.total[v.condition];
+        ++S.total["all"];
+        const bool ok = m.status == tracked_pose_t::STATUS_TRACKING;
+        if (!ok) {
+          ++S.reasons[m.reason.substr(0, m.reason.find_first_of("0123456789"))];
+          if (verbose)
+            std::fprintf(stderr, "mbt %s %s d=%.2f tilt=%.0f: %s\n", c.name, v.condition.c_str(), v.distance, v.tilt * 180 / M_PI,
+                         m.reason.c_str());
+          continue;
+        }
+        ++S.detected[v.condition];
+        ++S.detected["all"];
+        const vpHomogeneousMatrix est = to_vp(m.pose);
+        for (const std::string& k : {v.condition, std::string("all")}) {
+          S.err_mm[k].push_back(1000 * translation_distance(est, truth));
+          S.err_deg[k].push_back(180 / M_PI * rotation_distance(est, truth));
+        }
+        // Tracking on: the same frame again from the tracked pose (the joints did not move).
+        for (int r = 0; r < std::min(repeats, 5); ++r) {
+          mbt.set_prediction(pred);
+          const auto t1 = clk::now();
+          mbt.process(gray, 0);
+          S.track_ms.push_back(std::chrono::duration<double, std::milli>(clk::now() - t1).count());
+        }
+      }
+    }
+    for (const Case& c : cases) {
+      Sample& S = by_case[c.name];
+      report::Json j;
+      j["views"] = S.total["all"];
+      j["detection_rate"] = rounded(S.total["all"] ? double(S.detected["all"]) / S.total["all"] : 0.0, 4);
+      j["position_error_mm"] = {{"median", rounded(percentile(S.err_mm["all"], 0.5), 3)}, {"p95", rounded(percentile(S.err_mm["all"], 0.95), 3)}};
+      j["orientation_error_deg"] = {{"median", rounded(percentile(S.err_deg["all"], 0.5), 3)},
+                                    {"p95", rounded(percentile(S.err_deg["all"], 0.95), 3)}};
+      j["from_prediction_ms"] = {{"median", rounded(percentile(S.init_ms, 0.5), 3)}, {"p99", rounded(percentile(S.init_ms, 0.99), 3)}};
+      j["iterations_median"] = rounded(percentile(S.iterations, 0.5), 1);
+      j["tracking_ms"] = {{"median", rounded(percentile(S.track_ms, 0.5), 3)}, {"p99", rounded(percentile(S.track_ms, 0.99), 3)}};
+      for (const std::string& cond : conditions)
+        j["conditions"][cond] = {
+            {"views", S.total[cond]},
+            {"detection_rate", rounded(S.total[cond] ? double(S.detected[cond]) / S.total[cond] : 0.0, 4)},
+            {"position_error_mm_median", rounded(percentile(S.err_mm[cond], 0.5), 3)},
+            {"orientation_error_deg_median", rounded(percentile(S.err_deg[cond], 0.5), 3)}};
+      j["lost_reasons"] = report::Json::object();
+      for (const auto& [r, n] : S.reasons) j["lost_reasons"][r] = n;
+      d["cases"][c.name] = j;
+    }
+    out["detectors"]["mbt"] = d;
+    out["targets_mbt"] = {{"position_error_mm_median_at_most", 3.0},
+                          {"orientation_error_deg_median_at_most", 2.0},
+                          {"detection_rate_at_least", 0.95},
+                          {"tracking_ms_median_below", 10.0}};
+    std::fprintf(stderr, "[hand-bench] mbt done\n");
   }
   out["targets_roundel"] = {{"tracking_fps_at_least", 2000},
                             {"full_search_ms_below", 2.0},

@@ -1,7 +1,10 @@
-// vsgrasp-hand-tracker: HAND_POSE (cMh) from the 4 roundels on the hand.
-// Online: CAMERA_BOTTOM + CAMERA_BOTTOM_INFO in, HAND_POSE out, only the
-// newest image processed when frames queue up. Offline: --images or --video
-// with --camera writes a CSV of per-frame detections and poses.
+// vsgrasp-hand-tracker: HAND_POSE (cMh) from the 4 roundels on the hand, or
+// (--detector mbt) from the hand's own edges with ViSP's model-based tracker
+// started from the joints' prediction (ROBOT_STATE through the nominal model).
+// Online: CAMERA_BOTTOM + CAMERA_BOTTOM_INFO (+ ROBOT_STATE for mbt) in,
+// HAND_POSE out, only the newest image processed when frames queue up.
+// Offline: --images or --video with --camera writes a CSV of per-frame
+// detections and poses (marker detectors only: mbt needs the joints).
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
@@ -11,10 +14,14 @@
 #include "vsgrasp/camera/offline_frames.hpp"
 #include "vsgrasp/camera/tracked_pose_csv.hpp"
 #include "vsgrasp/files/config.hpp"
+#include "vsgrasp/hand_tracker/hand_pose_prediction.hpp"
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
+#include "vsgrasp/hand_tracker/mbt_hand_detector.hpp"
 #include "vsgrasp/image_loop/newest_image_loop.hpp"
 #include "vsgrasp/lcm/cli.hpp"
+#include "vsgrasp/joint_state_t.hpp"
 #include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/robot_model/robot_model.hpp"
 #include "vsgrasp/vision/calibration_file.hpp"
 #include "vsgrasp/vision/camera_model.hpp"
 #include "vsgrasp/vision/pose_convert.hpp"
@@ -57,6 +64,50 @@ int run_offline(HandTracker& tracker, const std::string& images, const std::stri
   return 0;
 }
 
+// --detector mbt: the joints predict the hand, the hand's edges give its pose.
+int run_mbt(const CommonOptions& common, const MbtHandParams& params, const std::string& urdf, const std::string& images,
+            const std::string& video, const std::string& image_channel, const std::string& out_channel,
+            const std::string& robot_channel, int64_t max_gap_us) {
+  if (!images.empty() || !video.empty()) {
+    log_error("--detector mbt needs the joint states (ROBOT_STATE) to predict the hand: online only");
+    return 2;
+  }
+  std::unique_ptr<MbtHandDetector> mbt;
+  std::unique_ptr<HandPosePrediction> prediction;
+  try {
+    mbt = std::make_unique<MbtHandDetector>(params);
+    prediction = std::make_unique<HandPosePrediction>(RobotModel::load(urdf));
+  } catch (const std::exception& e) {
+    log_error(e.what());
+    return 2;
+  }
+  const std::unique_ptr<LcmNode> node = open_lcm_node(common.lcm_url);
+  if (!node) return 2;
+  Clock clock = make_clock(common);
+  uint64_t tracked = 0, processed = 0, refused_joints = 0;
+  node->subscribe<joint_state_t>(robot_channel, [&](const joint_state_t& js, const MessageInfo&) {
+    std::string why;
+    if (!prediction->add(js, &why) && ++refused_joints % 100 == 1) log_warn(robot_channel, " refused: ", why);
+  });
+  log_info("detector mbt (", params.features, ", ", params.model, "), joints from ", robot_channel, ", LCM ", node->url());
+  const NewestImageStats st = run_newest_image_loop(
+      *node, image_channel, clock, [&](const camera_info_t& info) { mbt->set_camera(info); },
+      [&](const image_t& img, int64_t recv_utime) {
+        if (const auto p = prediction->at(img.utime, max_gap_us)) mbt->set_prediction(*p);
+        else mbt->clear_prediction();
+        tracked_pose_t m = mbt->process(img);
+        m.utime = clock.is_sim() ? std::max(clock.now(), img.utime) : wall_utime();
+        m.processing_us = wall_utime() - recv_utime;  // receipt to publication
+        node->publish(out_channel, m);
+        ++processed;
+        if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
+        if (processed % 300 == 0)
+          log_info(processed, " frames, ", tracked, " tracked, ", node->total_rejected(), " rejected messages");
+      });
+  log_info(processed, " frames, ", tracked, " tracked, ", st.skipped, " skipped as stale");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -65,8 +116,24 @@ int main(int argc, char** argv) {
   add_common_options(app, common);
   HandTrackerParams params;
   std::string plate = models_dir() + "/hand_plate.yaml", images, video, calib, csv;
-  std::string image_channel = "CAMERA_BOTTOM", out_channel = "HAND_POSE";
-  app.add_option("--detector", params.detector, "roundel, qr or dot2")->check(CLI::IsMember({"roundel", "qr", "dot2"}))->capture_default_str();
+  std::string image_channel = "CAMERA_BOTTOM", out_channel = "HAND_POSE", robot_channel = "ROBOT_STATE";
+  std::string detector = "roundel", urdf = models_dir() + "/pepper.urdf";
+  MbtHandParams mbt_params;
+  mbt_params.model = models_dir() + "/hand.cao";
+  mbt_params.config = models_dir() + "/hand.xml";
+  double max_joint_gap_s = 0.1;
+  app.add_option("--detector", detector, "roundel, qr, dot2 (markers) or mbt (the hand's edges, no markers)")
+      ->check(CLI::IsMember({"roundel", "qr", "dot2", "mbt"}))
+      ->capture_default_str();
+  app.add_option("--hand-model", mbt_params.model, "mbt: the hand's .cao (models/hand.cao)")->capture_default_str();
+  app.add_option("--hand-config", mbt_params.config, "mbt: tracker settings (models/hand.xml)")->capture_default_str();
+  app.add_option("--mbt-features", mbt_params.features, "mbt: edge or edge+klt")
+      ->check(CLI::IsMember({"edge", "edge+klt"}))
+      ->capture_default_str();
+  app.add_option("--model", urdf, "mbt: the nominal robot model that predicts the hand from the joints")->capture_default_str();
+  app.add_option("--robot-channel", robot_channel, "mbt: joint states")->capture_default_str();
+  app.add_option("--max-joint-gap", max_joint_gap_s, "mbt: a joint reading farther than this from the image's time predicts nothing (s)")
+      ->capture_default_str();
   app.add_option("--plate", plate, "marker plate layout (models/hand_plate.yaml)")->capture_default_str();
   app.add_option("--max-reprojection", params.max_reprojection_px, "RMS reprojection error above which the pose is LOST (px)")
       ->capture_default_str();
@@ -77,6 +144,9 @@ int main(int argc, char** argv) {
   app.add_option("--image-channel", image_channel)->capture_default_str();
   app.add_option("--channel", out_channel, "output channel")->capture_default_str();
   if (const int rc = parse_command_line(app, argc, argv, common, "vsgrasp-hand-tracker"); rc >= 0) return rc;
+  if (detector == "mbt") return run_mbt(common, mbt_params, urdf, images, video, image_channel, out_channel, robot_channel,
+                                        static_cast<int64_t>(max_joint_gap_s * 1e6));
+  params.detector = detector;
 
   std::unique_ptr<HandTracker> tracker;
   try {

@@ -18,6 +18,8 @@ KeypointInitialiser::KeypointInitialiser(const InitialiserParams& params)
   if (params_.windows < 0 || params_.window_px < 32 || !(params_.window_upscale >= 1))
     throw std::invalid_argument("windows >= 0, window_px >= 32 and window_upscale >= 1 needed");
   if (params_.min_inliers < 6 || params_.min_inliers_window < 6) throw std::invalid_argument("at least 6 inliers needed for a pose");
+  if (params_.far_min_inliers != 0 && params_.far_min_inliers < 6)
+    throw std::invalid_argument("far_min_inliers: 0 (no far fix) or at least 6");
   kp_->setMaxFeatures(params_.max_features);
 }
 
@@ -191,6 +193,25 @@ std::string KeypointInitialiser::implausible(const vpHomogeneousMatrix& cMo, con
   return "";
 }
 
+void KeypointInitialiser::far_pass(const cv::Mat& J, const cv::Mat& K, const vpCameraParameters& cam) {
+  cv::Mat up;
+  cv::resize(J, up, cv::Size(), params_.far_upscale, params_.far_upscale, cv::INTER_LINEAR);
+  std::vector<cv::KeyPoint> kps;
+  cv::Mat desc;
+  features(up, kps, desc);
+  const float s = static_cast<float>(1.0 / params_.far_upscale);
+  for (cv::KeyPoint& k : kps) {
+    k.pt *= s;
+    k.size *= s;
+  }
+  const std::optional<Candidate> f = solve(kps, match(desc), K, params_.far_reprojection_px, params_.far_min_inliers);
+  if (!f || f->cMo.getTranslationVector().frobeniusNorm() < params_.far_min_distance ||
+      !implausible(f->cMo, cam, f->inliers).empty())
+    return;
+  report_.far = f->cMo;
+  report_.far_inliers = static_cast<int>(f->inliers.size());
+}
+
 std::optional<vpHomogeneousMatrix> KeypointInitialiser::detect(const vpImage<unsigned char>& I, const vpCameraParameters& cam) {
   report_ = DetectReport{};
   if (reference_ == 0) return std::nullopt;
@@ -219,7 +240,11 @@ std::optional<vpHomogeneousMatrix> KeypointInitialiser::detect(const vpImage<uns
   report_.matches = static_cast<int>(matches.size());
   std::optional<Candidate> best = solve(kps, matches, K, params_.ransac_reprojection_px, params_.min_inliers);
   if (accept(best, 1)) return best->cMo;
-  if (params_.windows == 0 || matches.empty()) return std::nullopt;
+  if (params_.windows == 0) return std::nullopt;
+  if (matches.empty()) {
+    if (params_.far_min_inliers > 0 && params_.far_upscale > 1) far_pass(J, K, cam);
+    return std::nullopt;
+  }
 
   // Pass 2: the windows where pass 1's matches crowd, on a grid of half a
   // window; a window's votes are those of its 2 x 2 cells.
@@ -270,12 +295,25 @@ std::optional<vpHomogeneousMatrix> KeypointInitialiser::detect(const vpImage<uns
       k.pt = cv::Point2f(k.pt.x * s + static_cast<float>(r.x), k.pt.y * s + static_cast<float>(r.y));
       k.size *= s;
     }
-    std::optional<Candidate> c =
-        solve(wk, match(wd), K, params_.window_reprojection_px, params_.min_inliers_window);
+    const std::vector<cv::DMatch> wm = match(wd);
+    std::optional<Candidate> c = solve(wk, wm, K, params_.window_reprojection_px, params_.min_inliers_window);
+    if (!c && params_.far_min_inliers > 0 && !best) {
+      // Too few inliers for a pose: the far fix, if they fit the box.
+      std::optional<Candidate> f = solve(wk, wm, K, params_.far_reprojection_px, params_.far_min_inliers);
+      if (f && static_cast<int>(f->inliers.size()) > report_.far_inliers &&
+          f->cMo.getTranslationVector().frobeniusNorm() >= params_.far_min_distance &&
+          implausible(f->cMo, cam, f->inliers).empty()) {
+        report_.far = f->cMo;
+        report_.far_inliers = static_cast<int>(f->inliers.size());
+      }
+    }
     if (!c || (best && c->inliers.size() <= best->inliers.size())) continue;
     if (accept(c, 2)) best = c;
   }
+  if (!best && !report_.far && params_.far_min_inliers > 0 && params_.far_upscale > 1) far_pass(J, K, cam);
   if (!best) return std::nullopt;
+  report_.far.reset();
+  report_.far_inliers = 0;
   report_.pass = 2;
   report_.matches = best->matches;
   report_.inliers = static_cast<int>(best->inliers.size());

@@ -1,7 +1,9 @@
 #include <cstdlib>
 // vsgrasp-object-tracker: OBJECT_POSE (cMo) of the box with ViSP's model-based
 // tracker (edges + KLT). Online: CAMERA_BOTTOM + CAMERA_BOTTOM_INFO in, the
-// newest image processed. Offline: --images or --video with --model,
+// newest image processed; HAND_POSE and ROBOT_STATE in for the hand mask
+// (--hand-mask on: the hand's silhouette of each image, from the pose of that
+// image, is kept out of the tracker's features). Offline: --images or --video with --model,
 // --config, --camera (or the <camera> of a ViSP config) and --init-pose,
 // writing a CSV of per-frame pose and status.
 #include <opencv2/imgproc.hpp>
@@ -15,6 +17,10 @@
 #include "vsgrasp/image_loop/newest_image_loop.hpp"
 #include "vsgrasp/lcm/cli.hpp"
 #include "vsgrasp/lcm/lcm_node.hpp"
+#include "vsgrasp/object_tracker/far_fix.hpp"
+#include "vsgrasp/joint_state_t.hpp"
+#include "vsgrasp/object_tracker/hand_pose_match.hpp"
+#include "vsgrasp/object_tracker/hand_silhouette.hpp"
 #include "vsgrasp/object_tracker/keypoint_file.hpp"
 #include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
 #include "vsgrasp/object_tracker/model_files.hpp"
@@ -71,9 +77,33 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv, "offline: CSV output (default: standard output)");
   app.add_option("--image-channel", image_channel)->capture_default_str();
   app.add_option("--channel", out_channel, "output channel")->capture_default_str();
+  std::string hand_mask = "off", urdf = models_dir() + "/pepper.urdf", hand_channel = "HAND_POSE", state_channel = "ROBOT_STATE";
+  HandPoseMatchParams match_params;
+  double hand_wait = 0.05;
+  int margin_px = 2;
+  double mask_range = 0.3;
+  app.add_option("--hand-mask", hand_mask,
+                 "online: keep the hand's silhouette (from HAND_POSE, else ROBOT_STATE and the model) out of the features")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();  // off: on 4 lab trials it made the ARM_SERVO object error worse (processes/README.md)
+  app.add_option("--urdf", urdf, "robot model for the hand's shapes and the joints' hand pose")->capture_default_str();
+  app.add_option("--hand-margin", match_params.hand_margin_m, "m around the hand placed by HAND_POSE")->capture_default_str();
+  app.add_option("--model-margin", match_params.model_margin_m, "m around the hand placed by ROBOT_STATE")->capture_default_str();
+  app.add_option("--hand-wait", hand_wait, "s to wait for the HAND_POSE of an image before using ROBOT_STATE")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--min-visible", params.min_visible_fraction,
+                 "LOST (occluded by the hand) below this fraction of the box outside the hand")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--mask-range", mask_range, "m: the hand mask only with the hand this near the tracked box")
+      ->capture_default_str();
+  app.add_option("--hand-channel", hand_channel)->capture_default_str();
+  app.add_option("--state-channel", state_channel)->capture_default_str();
   if (const int rc = parse_command_line(app, argc, argv, common, "vsgrasp-object-tracker"); rc >= 0) return rc;
 
   std::unique_ptr<ObjectTracker> tracker;
+  std::shared_ptr<KeypointInitialiser> kp;  // online: its far fix goes on INITIALISING messages (far_fix.hpp)
   std::optional<vpHomogeneousMatrix> initial;
   try {
     tracker = std::make_unique<ObjectTracker>(params);
@@ -86,7 +116,7 @@ int main(int argc, char** argv) {
     }
     const bool offline = !images.empty() || !video.empty();
     if ((offline && auto_init) || (!offline && !no_auto_init)) {
-      auto kp = std::make_shared<KeypointInitialiser>();
+      kp = std::make_shared<KeypointInitialiser>();
       kp->load(keypoints);
       log_info("automatic initialisation from ", kp->reference_size(), " keypoints (", keypoints, ")");
       tracker->set_initialiser([kp](const vpImage<unsigned char>& I, const vpCameraParameters& cam) { return kp->detect(I, cam); });
@@ -153,6 +183,22 @@ int main(int argc, char** argv) {
 
   const std::unique_ptr<LcmNode> node = open_lcm_node(common.lcm_url);
   if (!node) return 2;
+  std::unique_ptr<HandPoseMatch> hands;
+  std::optional<HandSilhouette> silhouette;
+  if (hand_mask == "on") {
+    try {
+      const auto model = RobotModel::load(urdf);
+      silhouette = HandSilhouette::from_model(*model);
+      hands = std::make_unique<HandPoseMatch>(model, match_params);
+    } catch (const std::exception& e) {
+      log_error("--hand-mask on: ", e.what());
+      return 2;
+    }
+    log_info("hand mask: ", silhouette->shapes().size(), " shapes of ", urdf, ", margin ", match_params.hand_margin_m * 1000,
+             " mm (", hand_channel, "), ", match_params.model_margin_m * 1000, " mm (", state_channel, ")");
+    node->subscribe<tracked_pose_t>(hand_channel, [&](const tracked_pose_t& m, const MessageInfo&) { hands->on_hand_pose(m); });
+    node->subscribe<joint_state_t>(state_channel, [&](const joint_state_t& m, const MessageInfo&) { hands->on_robot_state(m); });
+  }
   Clock clock = make_clock(common);
   bool need_init = initial.has_value();
   bool need_click = !init_click.empty() && !initial;
@@ -178,7 +224,34 @@ int main(int argc, char** argv) {
           }
           need_click = false;
         }
-        tracked_pose_t m = tracker->process(img);
+        tracked_pose_t m;
+        if (hands && tracker->has_camera()) {
+          // The HAND_POSE of this very image (the hand tracker works on it at
+          // the same time): wait for it a little, then take what there is.
+          // Messages handled meanwhile may bring a newer image into the
+          // loop's buffer, which img refers to: work on a copy.
+          const image_t frame = img;
+          const int64_t until = wall_utime() + static_cast<int64_t>(hand_wait * 1e6);
+          while (!hands->has_hand_pose_for(frame.utime) && !shutdown_requested()) {
+            const int64_t left = until - wall_utime();
+            if (left <= 0 || node->handle(left * 1e-6) < 0) break;
+          }
+          // Only with the hand near the box (its grasp frame within
+          // --mask-range of the tracked box): the features slide onto the
+          // hand there; far from it (the arm at rest in stage 1, the hand
+          // near the camera) a mask from the joints' pose hides the box for nothing.
+          const auto h = hands->match(frame.utime);
+          const bool near = h && tracker->initialised() &&
+                            translation_distance(h->cMh, tracker->pose()) <= mask_range;
+          if (h && near) {
+            const camera_info_t& info = tracker->camera();
+            tracker->set_hand_mask(silhouette->mask(h->cMh, tracker->pinhole(), info.width, info.height, h->margin_m, margin_px));
+          }
+          m = tracker->process(frame);
+        } else {
+          m = tracker->process(img);
+        }
+        if (kp) attach_far_fix(m, kp->last_report());
         m.utime = clock.is_sim() ? std::max(clock.now(), img.utime) : wall_utime();
         m.processing_us = wall_utime() - recv_utime;
         node->publish(out_channel, m);
@@ -192,5 +265,11 @@ int main(int argc, char** argv) {
       });
   const uint64_t skipped = st.skipped;
   log_info(processed, " frames, ", tracked, " tracked, ", skipped, " skipped as stale");
+  if (hands) {
+    const HandMatchCounts& c = hands->counts();
+    log_info("hand mask: ", c.hand, " images from HAND_POSE, ", c.model, " from ROBOT_STATE, ", c.none,
+             " without (", c.hand_lost, " with the hand LOST, ", c.mismatched, " with no HAND_POSE of the image); ",
+             tracker->occluded_frames(), " frames occluded by the hand");
+  }
   return 0;
 }

@@ -10,6 +10,7 @@
 #include <visp3/core/vpImageConvert.h>
 
 #include "vsgrasp/base/clock.hpp"
+#include "vsgrasp/object_tracker/hand_silhouette.hpp"
 #include "vsgrasp/object_tracker/model_files.hpp"
 #include "vsgrasp/vision/camera_model.hpp"
 #include "vsgrasp/vision/image_convert.hpp"
@@ -23,7 +24,9 @@ ObjectTracker::ObjectTracker(const ObjectTrackerParams& params) : params_(params
   else if (params_.features == "klt") type = vpMbGenericTracker::KLT_TRACKER;
   else if (params_.features == "edge+klt") type = vpMbGenericTracker::EDGE_TRACKER | vpMbGenericTracker::KLT_TRACKER;
   else throw ModelFileError("features must be edge, klt or edge+klt, got '" + params_.features + "'");
-  check_cao(params_.model);
+  const CaoSummary cao = check_cao(params_.model);
+  bbox_min_ = Eigen::Vector3d(cao.bbox_min[0], cao.bbox_min[1], cao.bbox_min[2]);
+  bbox_max_ = Eigen::Vector3d(cao.bbox_max[0], cao.bbox_max[1], cao.bbox_max[2]);
   check_tracker_xml(params_.config);
   tracker_ = std::make_unique<vpMbGenericTracker>(1, type);
   try {
@@ -39,6 +42,8 @@ ObjectTracker::ObjectTracker(const ObjectTrackerParams& params) : params_(params
     throw ModelFileError(params_.config + " / " + params_.model + ": ViSP refused them: " + e.getStringMessage());
   }
   tracker_->setDisplayFeatures(false);
+  // ViSP keeps a pointer to the mask: the member's contents are set per frame.
+  tracker_->setMask(mask_);
   tracker_->setProjectionErrorComputation(true);
   if (params_.features == "edge+klt") {
     // The weight of the moving edges against the KLT points in the joint
@@ -72,6 +77,10 @@ void ObjectTracker::undistort(const cv::Mat& gray) {
   if (!map1_.empty()) cv::remap(gray, u, map1_, map2_, cv::INTER_LINEAR);
   else u = gray;
   vpImageConvert::convert(u, I_);
+  // No hand mask unless process() sets one: every pixel allowed (ViSP reads
+  // the mask at any initialisation too, initFromPose and initClick included).
+  if (mask_.getHeight() != I_.getHeight() || mask_.getWidth() != I_.getWidth()) mask_.resize(I_.getHeight(), I_.getWidth(), true);
+  else std::fill(mask_.bitmap, mask_.bitmap + mask_.getSize(), true);
 }
 
 void ObjectTracker::init_from_pose(const cv::Mat& gray, const vpHomogeneousMatrix& cMo) {
@@ -140,6 +149,19 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
     return done(make(utime, tracked_pose_t::STATUS_LOST,
                      "image is not " + std::to_string(info_.width) + "x" + std::to_string(info_.height) + " 8-bit grey"));
   undistort(gray);
+  // The hand mask of this image (true where features may be): ViSP's moving
+  // edges and KLT points drop what falls inside the hand (vpMeTracker::track,
+  // vpMbtDistanceKltPoints), and none are seeded there.
+  const cv::Mat hand = std::move(hand_);
+  hand_ = cv::Mat();
+  last_masked_ = !hand.empty() && hand.type() == CV_8UC1 && hand.cols == gray.cols && hand.rows == gray.rows;
+  visible_fraction_ = 1.0;
+  if (last_masked_)
+    for (int r = 0; r < hand.rows; ++r) {
+      const unsigned char* h = hand.ptr<unsigned char>(r);
+      bool* m = mask_[r];
+      for (int c = 0; c < hand.cols; ++c) m[c] = h[c] == 0;
+    }
   bool reinit = false;
   if (!initialised_) {
     if (!initialiser_) return done(make(utime, tracked_pose_t::STATUS_LOST, "not initialised (no initial pose)"));
@@ -168,6 +190,25 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
     last_.reset();
     reinit = true;
   }
+  // Held under the hand: the last good pose, seen on too little of the box.
+  auto occluded = [&](const std::string& why) {
+    ++occluded_frames_;
+    if (last_) cMo_ = last_->cMo;
+    reseed_ = true;
+    return done(make(utime, tracked_pose_t::STATUS_LOST, "occluded by the hand: " + why));
+  };
+  if (last_masked_ && !reinit) {
+    visible_fraction_ = visible_fraction(cMo_, cam_, bbox_min_, bbox_max_, hand);
+    if (visible_fraction_ < params_.min_visible_fraction)
+      return occluded(std::to_string(static_cast<int>(std::lround(100 * visible_fraction_))) +
+                      "% of the box outside its silhouette");
+  }
+  if (reseed_ && !reinit) {
+    // Back from under the hand: the features again from the held pose (the
+    // KLT points' last image is old), outside the mask.
+    tracker_->initFromPose(I_, cMo_);
+    reseed_ = false;
+  }
   try {
     tracker_->track(I_);
     tracker_->getPose(cMo_);
@@ -181,6 +222,9 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
   const int features = static_cast<int>(edge_ + klt_);
   std::string why;
   if (!std::isfinite(cMo_[0][3]) || !(cMo_[2][3] > 0)) why = "pose is not in front of the camera";
+  else if (features < params_.min_features && last_masked_ && !reinit && last_)
+    return occluded(std::to_string(features) + " features outside its silhouette, fewer than " +
+                    std::to_string(params_.min_features));
   else if (features < params_.min_features) why = std::to_string(features) + " features, fewer than " + std::to_string(params_.min_features);
   // ViSP's projection error is measured on the moving edges: it means
   // nothing (it reads 90) for the KLT-only tracker.

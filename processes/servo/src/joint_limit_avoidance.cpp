@@ -4,6 +4,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace vsgrasp::servo {
 
@@ -35,6 +36,47 @@ double min_joint_limit_margin(const Eigen::VectorXd& q, const Eigen::VectorXd& q
   double m = INFINITY;
   for (Eigen::Index i = 0; i < q.size(); ++i) m = std::min({m, q[i] - qmin[i], qmax[i] - q[i]});
   return m;
+}
+
+Eigen::VectorXd rates_off_limits(const Eigen::MatrixXd& J, const Eigen::VectorXd& v, const Eigen::VectorXd& qdot,
+                                 const Eigen::VectorXd& q, const Eigen::VectorXd& qmin, const Eigen::VectorXd& qmax,
+                                 double margin, double gain) {
+  const Eigen::Index n = q.size();
+  // The bounds of each joint's rate: [down, up].
+  Eigen::VectorXd down(n), up(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    up[i] = gain * std::max(0.0, qmax[i] - margin - q[i]);
+    down[i] = -gain * std::max(0.0, q[i] - (qmin[i] + margin));
+  }
+  Eigen::VectorXd r = qdot;
+  std::vector<bool> held(static_cast<std::size_t>(n), false);
+  for (Eigen::Index pass = 0; pass < n; ++pass) {
+    bool clamped = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (held[static_cast<std::size_t>(i)] || (r[i] <= up[i] && r[i] >= down[i])) continue;
+      r[i] = std::clamp(r[i], down[i], up[i]);
+      held[static_cast<std::size_t>(i)] = true;
+      clamped = true;
+    }
+    if (!clamped) break;
+    // The rest of the task on the free joints.
+    std::vector<Eigen::Index> free;
+    Eigen::VectorXd rest = v;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (held[static_cast<std::size_t>(i)])
+        rest -= J.col(i) * r[i];
+      else
+        free.push_back(i);
+    }
+    if (free.empty()) break;
+    Eigen::MatrixXd Jf(J.rows(), static_cast<Eigen::Index>(free.size()));
+    for (std::size_t j = 0; j < free.size(); ++j) Jf.col(static_cast<Eigen::Index>(j)) = J.col(free[j]);
+    const Eigen::VectorXd rf = Jf.completeOrthogonalDecomposition().solve(rest);
+    for (std::size_t j = 0; j < free.size(); ++j) r[free[j]] = rf[static_cast<Eigen::Index>(j)];
+  }
+  // A last pass: a free joint that the re-solve pushed past its bound is clamped too.
+  for (Eigen::Index i = 0; i < n; ++i) r[i] = std::clamp(r[i], down[i], up[i]);
+  return r;
 }
 
 namespace {

@@ -49,6 +49,17 @@ void ServoConfig::validate() const {
   pos(cartesian_angular_speed, "cartesian_angular_speed");
   if (!std::isfinite(handover_distance) || handover_distance < 0)
     throw std::invalid_argument("handover_distance must be >= 0");
+  if (!std::isfinite(prepare_limit_margin) || prepare_limit_margin < 0)
+    throw std::invalid_argument("prepare_limit_margin must be >= 0");
+  if (!std::isfinite(prepare_limit_gain) || prepare_limit_gain <= 0)
+    throw std::invalid_argument("prepare_limit_gain must be > 0");
+  if (!std::isfinite(rise_first_tolerance) || rise_first_tolerance < 0)
+    throw std::invalid_argument("rise_first_tolerance must be >= 0");
+  if (!std::isfinite(carry_tolerance) || carry_tolerance <= 0)
+    throw std::invalid_argument("carry_tolerance must be > 0");
+  if (!std::isfinite(contact_time) || contact_time <= 0) throw std::invalid_argument("contact_time must be > 0");
+  if (!std::isfinite(contact_settle_time) || contact_settle_time < 0)
+    throw std::invalid_argument("contact_settle_time must be >= 0");
   pos(descent_progress, "descent_progress");
   pos(open_loop_grasp_tolerance, "open_loop_grasp_tolerance");
   pos(teach_timeout, "teach_timeout");
@@ -68,6 +79,12 @@ void ServoConfig::validate() const {
     throw std::invalid_argument("frame and cycle counts must be >= 1");
   if (!(avoidance.rho > 0 && avoidance.rho < 0.5 && avoidance.rho1 > 0 && avoidance.rho1 < 1))
     throw std::invalid_argument("avoidance: need 0 < rho < 0.5 and 0 < rho1 < 1");
+  follow_options().validate();
+  pos(follow_reach_check_distance, "follow_reach_check_distance");
+  pos(follow_retreat_height, "follow_retreat_height");
+  pos(follow_retreat_time, "follow_retreat_time");
+  pos(follow_retreat_carry_tolerance, "follow_retreat_carry_tolerance");
+  if (follow_max_reapproaches < 0) throw std::invalid_argument("follow_max_reapproaches must be >= 0");
   pos(avoidance.e0, "avoidance_e0");
   pos(avoidance.min_projection, "avoidance_min_projection");
 }
@@ -84,6 +101,17 @@ AdaptiveGainParams read_gain(const ConfigNode& n) {
   return g;
 }
 }  // namespace
+
+ObjectFollowOptions ServoConfig::follow_options() const {
+  ObjectFollowOptions o;
+  o.filter_time = follow_filter_time;
+  o.gate_translation = follow_gate_translation;
+  o.gate_rotation = follow_gate_rotation;
+  o.max_speed = follow_max_speed;
+  o.max_angular_speed = follow_max_angular_speed;
+  o.reanchor_images = follow_reanchor_images;
+  return o;
+}
 
 ServoConfig load_servo_config(const std::string& path, ServoConfig c) {
   const auto root = load_config(path);
@@ -128,6 +156,8 @@ ServoConfig load_servo_config(const std::string& path, ServoConfig c) {
       {"base_timeout", dbl(c.base_timeout)}, {"approach_height", dbl(c.approach_height)},
       {"prepare_joint_gain", dbl(c.prepare_joint_gain)}, {"prepare_head_gain", dbl(c.prepare_head_gain)},
       {"cartesian_gain", dbl(c.cartesian_gain)}, {"handover_distance", dbl(c.handover_distance)},
+      {"prepare_limit_margin", dbl(c.prepare_limit_margin)}, {"prepare_limit_gain", dbl(c.prepare_limit_gain)},
+      {"rise_first_tolerance", dbl(c.rise_first_tolerance)}, {"carry_tolerance", dbl(c.carry_tolerance)},
       {"predict_hand", boolean(c.predict_hand)},
       {"cartesian_speed", dbl(c.cartesian_speed)}, {"cartesian_angular_speed", dbl(c.cartesian_angular_speed)}, {"cartesian_tolerance", dbl(c.cartesian_tolerance)},
       {"approach_back", dbl(c.approach_back)}, {"approach_back_max_fraction", dbl(c.approach_back_max_fraction)},
@@ -141,14 +171,23 @@ ServoConfig load_servo_config(const std::string& path, ServoConfig c) {
       {"teach_timeout", dbl(c.teach_timeout)}, {"teach_pair_bound", dbl(c.teach_pair_bound)},
       {"head_tolerance", dbl(c.head_tolerance)}, {"prepare_timeout", dbl(c.prepare_timeout)},
       {"arm_gain", gain(c.arm_gain)}, {"control_rotation_z", boolean(c.control_rotation_z)},
-      {"joint_limit_avoidance", boolean(c.joint_limit_avoidance)}, {"latch_object", boolean(c.latch_object)}, {"avoidance_rho", dbl(c.avoidance.rho)},
+      {"joint_limit_avoidance", boolean(c.joint_limit_avoidance)}, {"latch_object", boolean(c.latch_object)},
+      {"follow_filter_time", dbl(c.follow_filter_time)}, {"follow_gate_translation", dbl(c.follow_gate_translation)},
+      {"follow_gate_rotation", dbl(c.follow_gate_rotation)}, {"follow_max_speed", dbl(c.follow_max_speed)},
+      {"follow_max_angular_speed", dbl(c.follow_max_angular_speed)},
+      {"follow_reanchor_images", integer(c.follow_reanchor_images)},
+      {"follow_reach_check_distance", dbl(c.follow_reach_check_distance)},
+      {"follow_max_reapproaches", integer(c.follow_max_reapproaches)},
+      {"follow_retreat_height", dbl(c.follow_retreat_height)}, {"follow_retreat_time", dbl(c.follow_retreat_time)},
+      {"follow_retreat_carry_tolerance", dbl(c.follow_retreat_carry_tolerance)}, {"avoidance_rho", dbl(c.avoidance.rho)},
       {"avoidance_rho1", dbl(c.avoidance.rho1)}, {"avoidance_lambda_tune", dbl(c.avoidance.lambda_tune)}, {"avoidance_e0", dbl(c.avoidance.e0)},
       {"avoidance_min_projection", dbl(c.avoidance.min_projection)},
       {"arm_max_speed", dbl(c.arm_max_speed)}, {"approach_tolerance", dbl(c.approach_tolerance)},
       {"arm_tolerance_translation", dbl(c.arm_tolerance_translation)},
       {"arm_tolerance_rotation", dbl(c.arm_tolerance_rotation)}, {"arm_converged_cycles", integer(c.arm_converged_cycles)},
       {"settle_time", dbl(c.settle_time)}, {"stall_time", dbl(c.stall_time)},
-      {"stall_translation", dbl(c.stall_translation)}, {"settle_translation", dbl(c.settle_translation)},
+      {"stall_translation", dbl(c.stall_translation)},
+      {"contact_time", dbl(c.contact_time)}, {"contact_settle_time", dbl(c.contact_settle_time)}, {"settle_translation", dbl(c.settle_translation)},
       {"settle_rotation", dbl(c.settle_rotation)}, {"joint_danger_margin", dbl(c.joint_danger_margin)},
       {"arm_timeout", dbl(c.arm_timeout)}, {"grasp_close_time", dbl(c.grasp_close_time)},
       {"hand_closed_empty", dbl(c.hand_closed_empty)}, {"lift_height", dbl(c.lift_height)},

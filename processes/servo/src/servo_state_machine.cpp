@@ -6,12 +6,14 @@
 #include <stdexcept>
 
 #include "servo_status.hpp"
+#include "stages/follow.hpp"
 #include "stages/hold.hpp"
 #include "stages/stage.hpp"
 #include "teach.hpp"
 #include "text.hpp"
 #include "vsgrasp/hand_command_t.hpp"
 #include "vsgrasp/robot_model/inverse_kinematics.hpp"
+#include "vsgrasp/servo/stage_needs.hpp"
 
 namespace vsgrasp::servo {
 
@@ -220,6 +222,35 @@ void ServoStateMachine::guard(int64_t now) {
   }
 }
 
+void ServoStateMachine::follow(int64_t now) {
+  const State held = s_.state == S::STATE_HOLD ? s_.hold.resume : s_.state;
+  if (!s_.run.plan || !stages::follows_object(config_, held, s_.phase())) return;
+  const stages::StageContext ctx{config_, kin_, *offset_, s_.inputs, now, s_.time_in_state(now)};
+  const std::optional<stages::Transition> next = stages::follow_object(ctx, *s_.run.plan, s_.run.follow);
+  if (!next) return;
+  if (next->to == S::STATE_FAILED) return fail(next->reason, now);
+  s_.run.plan.reset();  // planned afresh by ARM_PREPARE after stage 1
+  // The hand up from over the box before the base moves (stages/follow.hpp).
+  vpHomogeneousMatrix tMh_up = kin_.tMh(s_.inputs.robot.arm);
+  tMh_up[2][3] += config_.follow_retreat_height;
+  s_.run.retreat = FollowRetreat{false, tMh_up, now};
+  transition(next->to, next->reason, now);
+}
+
+void ServoStateMachine::count_follow(const ServoCommands& c, int64_t now) {
+  if (config_.mode != ServoMode::Pbvs) return;
+  FollowCounts& n = s_.run.follow;
+  const bool contradicted = s_.run.plan && s_.run.plan->follow.contradicted();
+  if (s_.state == S::STATE_HOLD && contradicted && s_.hold.resume == S::STATE_ARM_SERVO && !config_.latch_object)
+    ++n.held_cycles;
+  // The states whose commands are computed from the live object pose.
+  const bool bad_pose = !pose_problem(s_.inputs.object, "object", now, config_.stale_bound).empty();
+  const bool moves = !c.arm.isZero() || !c.base.isZero();
+  if (moves && s_.state == S::STATE_BASE_APPROACH && bad_pose) ++n.bad_pose_commands;
+  if (moves && s_.state == S::STATE_ARM_SERVO && !config_.latch_object && (bad_pose || contradicted))
+    ++n.bad_pose_commands;
+}
+
 void ServoStateMachine::run_stage(int64_t now, ServoCommands& c) {
   if (!s_.running() || s_.state == S::STATE_HOLD) return;
   const stages::StageContext ctx{config_, kin_, *offset_, s_.inputs, now, s_.time_in_state(now)};
@@ -227,10 +258,14 @@ void ServoStateMachine::run_stage(int64_t now, ServoCommands& c) {
   switch (s_.state) {
     case S::STATE_ACQUIRE: step = stages::acquire(ctx, std::get<AcquireScratch>(s_.scratch)); break;
     case S::STATE_BASE_APPROACH:
+      if (s_.run.retreat) {  // a re-approach retreats first, the base still
+        if (stages::retreat(ctx, *s_.run.retreat, q_carry_, &step.motion)) s_.run.retreat.reset();
+        break;
+      }
       step = stages::base_approach(ctx, std::get<BaseApproachScratch>(s_.scratch), s_.run, base_pbvs_, q_carry_,
                                    s_.task, s_.converged_cycles);
       break;
-    case S::STATE_ARM_PREPARE: step = stages::arm_prepare(ctx, std::get<ArmPrepareScratch>(s_.scratch), s_.run); break;
+    case S::STATE_ARM_PREPARE: step = stages::arm_prepare(ctx, std::get<ArmPrepareScratch>(s_.scratch), s_.run, q_carry_); break;
     case S::STATE_ARM_SERVO:
       if (config_.mode == ServoMode::OpenLoop)
         step = stages::open_loop_descent(ctx, std::get<ArmServoScratch>(s_.scratch), *s_.run.plan, s_.task);
@@ -263,10 +298,12 @@ ServoCycle ServoStateMachine::step(int64_t now, int64_t source_utime) {
   }
   if (s_.running()) {
     ++s_.iteration;
-    guard(now);
+    follow(now);
+    if (s_.running()) guard(now);
     run_stage(now, c);
     // A transition to a safe stop or HOLD in this cycle zeroes everything at once.
     if (!s_.running() || s_.state == S::STATE_HOLD) c.stop();
+    count_follow(c, now);
   }
   c.send_hand = s_.run.hand_ordered;
   c.hand_mode = s_.run.hand_mode;

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <functional>
 #include <iostream>
 #include <numeric>
@@ -45,39 +46,58 @@ SimOutputs lcm_outputs(LcmNode& node, std::function<void(const image_t&)> on_ima
   return out;
 }
 
+// CPU time of the whole process (every thread: llvmpipe's too), ms: what a
+// frame costs whatever else the machine runs, where wall time does not say.
+double process_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
 // Runs the benchmark of the issue: physics steps/s, render ms, lockstep RTF.
 int run_bench(const SimulatorOptions& base_opts, const std::string& url, int frames) {
   using clk = std::chrono::steady_clock;
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) < 1) load[0] = -1;
   SimulatorOptions opts = base_opts;
   // Physics alone.
-  double steps_per_s = 0;
+  double steps_per_s = 0, step_cpu_ms = 0;
   {
     SimulatorOptions o = opts;
     o.camera = false;
     Simulator sim(o, {});
     const int n = 2400;
     const auto t0 = clk::now();
+    const double c0 = process_cpu_ms();
     for (int i = 0; i < n; ++i) sim.world().step();
+    step_cpu_ms = (process_cpu_ms() - c0) / n;
     steps_per_s = n / std::chrono::duration<double>(clk::now() - t0).count();
   }
   // Rendering alone (the camera image of the default scene, lens and sensor included).
-  std::vector<double> render_ms, pinhole_ms;
+  // The image the camera publishes: rendered gray for GRAY (as the simulator does).
+  std::vector<double> render_ms, pinhole_ms, render_cpu_ms;
   Simulator sim(opts, {});
   cv::RNG rng(1);
   ImageEffects fx;
   fx.noise_sigma = sim.world().scenario().image_noise_sigma;
-  for (int i = 0; i < 5; ++i) sim.renderer()->render(sim.world(), fx, rng);  // warm-up
+  const bool gray = opts.pixelformat == image_t::PIXEL_FORMAT_GRAY;
+  auto camera_image = [&] {
+    return gray ? sim.renderer()->render_gray(sim.world(), fx, rng) : sim.renderer()->render(sim.world(), fx, rng);
+  };
+  for (int i = 0; i < 5; ++i) camera_image();  // warm-up
   for (int i = 0; i < 200; ++i) {
     const auto t0 = clk::now();
     sim.renderer()->render_pinhole(sim.world());
     const auto t1 = clk::now();
-    sim.renderer()->render(sim.world(), fx, rng);
+    const double c1 = process_cpu_ms();
+    camera_image();
+    render_cpu_ms.push_back(process_cpu_ms() - c1);
     const auto t2 = clk::now();
     pinhole_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     render_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
   }
   // Lockstep over LCM with a trivial consumer that answers each image.
-  double rtf = 0, frame_ms = 0;
+  double rtf = 0, frame_ms = 0, frame_cpu_ms = 0;
   uint64_t timeouts = 0;
   {
     std::atomic<bool> stop{false};
@@ -97,6 +117,7 @@ int run_bench(const SimulatorOptions& base_opts, const std::string& url, int fra
     node.subscribe<joint_command_t>("ARM_COMMAND", [&](const joint_command_t& c, const MessageInfo&) { s->on_arm_command(c); });
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // consumer subscribed
     const auto t0 = clk::now();
+    const double c0 = process_cpu_ms();
     for (int f = 0; f < frames; ++f) {
       const int64_t t = s->advance_frame();
       const auto deadline = clk::now() + std::chrono::seconds(1);
@@ -109,6 +130,7 @@ int run_bench(const SimulatorOptions& base_opts, const std::string& url, int fra
       }
     }
     const double wall = std::chrono::duration<double>(clk::now() - t0).count();
+    frame_cpu_ms = (process_cpu_ms() - c0) / frames;
     rtf = (frames / s->fps()) / wall;
     frame_ms = 1000.0 * wall / frames;
     stop = true;
@@ -122,12 +144,19 @@ int run_bench(const SimulatorOptions& base_opts, const std::string& url, int fra
   j["gl_renderer"] = sim.renderer()->gl_name();
   j["physics_dt_s"] = rounded(opts.world.dt, 6);
   j["solver_iterations"] = opts.world.solver_iterations;
+  j["solver_residual"] = opts.world.solver_residual;
   j["physics_steps_per_second"] = rounded(steps_per_s, 1);
+  j["physics_cpu_ms_per_step"] = rounded(step_cpu_ms, 4);
+  j["load_average_1min"] = rounded(load[0], 2);
+  const char* lp = std::getenv("LP_NUM_THREADS");
+  j["lp_num_threads"] = lp ? lp : "";
   j["render_ms"] = {{"median", rounded(render_median, 3)},
                     {"p99", rounded(percentile(render_ms, 0.99), 3)},
                     {"frames", render_ms.size()},
                     {"width", opts.camera_spec.pinhole.width},
                     {"height", opts.camera_spec.pinhole.height},
+                    {"cpu_median", rounded(percentile(render_cpu_ms, 0.5), 3)},
+                    {"channels", gray ? 1 : 3},
                     {"includes", "GL render, readback, lens distortion, sensor noise"}};
   j["render_pinhole_ms"] = {{"median", rounded(percentile(pinhole_ms, 0.5), 3)},
                             {"p99", rounded(percentile(pinhole_ms, 0.99), 3)}};
@@ -135,6 +164,7 @@ int run_bench(const SimulatorOptions& base_opts, const std::string& url, int fra
                    {"frames", frames},
                    {"pixelformat", pixelformat_name(opts.pixelformat)},
                    {"wall_ms_per_frame", rounded(frame_ms, 3)},
+                   {"cpu_ms_per_frame", rounded(frame_cpu_ms, 3)},
                    {"real_time_factor", rounded(rtf, 2)},
                    {"timeouts", timeouts}};
   j["targets"] = {{"render_ms_median_below", 5.0}, {"lockstep_rtf_at_least", 10.0}};
@@ -183,6 +213,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-distortion", no_distortion, "ideal pinhole camera (publishes no distortion)");
   app.add_option("--dt", opts.world.dt, "physics step (s)")->capture_default_str();
   app.add_option("--solver-iterations", opts.world.solver_iterations)->capture_default_str();
+  app.add_option("--solver-residual", opts.world.solver_residual,
+                 "stop a step's solver early once an iteration's squared impulse change is at most this (0: never)")
+      ->capture_default_str();
   app.add_option("--seed", seed, "seed of the initial scenario");
   app.add_flag("--randomise", randomise, "randomise the initial scenario with --seed");
   app.add_flag("--paused", start_paused, "start paused (SIM_CONTROL resume or step)");

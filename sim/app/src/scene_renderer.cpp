@@ -92,7 +92,10 @@ SceneRenderer::SceneRenderer(std::shared_ptr<const RobotModel> model, const std:
 
 SceneRenderer::~SceneRenderer() = default;
 
-void SceneRenderer::set_plate_kind(const std::string& kind) { gl_->update_texture(tex_plate_, make_plate_texture(plate_, kind)); }
+void SceneRenderer::set_plate_kind(const std::string& kind) {
+  draw_plate_ = kind != "none";
+  if (draw_plate_) gl_->update_texture(tex_plate_, make_plate_texture(plate_, kind));
+}
 
 std::vector<DrawItem> SceneRenderer::scene(const SimWorld& world, const Eigen::Isometry3d& world_M_camera) const {
   // Near things first: llvmpipe then rejects hidden fragments by depth
@@ -117,7 +120,8 @@ std::vector<DrawItem> SceneRenderer::scene(const SimWorld& world, const Eigen::I
     else
       add(mesh_box_, occ.pose, occ.size, om);
   }
-  for (const Visual& v : robot_visuals_) add(v.mesh, world.link_pose(v.link) * v.link_M_visual, v.scale, v.material);
+  for (const Visual& v : robot_visuals_)
+    if (draw_plate_ || !v.plate) add(v.mesh, world.link_pose(v.link) * v.link_M_visual, v.scale, v.material);
   Material boxm;
   boxm.texture = tex_box_;
   boxm.color = Eigen::Vector4f(1, 1, 1, 1);
@@ -134,6 +138,19 @@ std::vector<DrawItem> SceneRenderer::scene(const SimWorld& world, const Eigen::I
       add(mesh_cyl_, world.distractor_pose(), {d[0] / 2, d[0] / 2, d[2]}, dm);
     else
       add(mesh_box_, world.distractor_pose(), {d[0], d[1], d[2]}, dm);
+  }
+  // The table before the floor and the walls: most of the image is the table,
+  // and the floor behind it is then rejected by depth instead of shaded.
+  for (const SceneBox& b : world.scene_boxes()) {
+    if (b.name == "floor") continue;
+    Material m;
+    if (b.name == "table") {
+      m.texture = tex_wood_;
+      m.color = Eigen::Vector4f(1, 1, 1, 1);
+    } else {
+      m.color = Eigen::Vector4f(0.3f, 0.3f, 0.32f, 1);
+    }
+    add(mesh_box_, b.pose, b.size, m);
   }
   Material floor;
   floor.texture = tex_floor_;
@@ -154,26 +171,19 @@ std::vector<DrawItem> SceneRenderer::scene(const SimWorld& world, const Eigen::I
     add(mesh_quad_, T, {6, 2.5, 1}, wall);
     items.back().casts_shadow = false;  // the light is inside the room
   }
-  for (const SceneBox& b : world.scene_boxes()) {
-    if (b.name == "floor") continue;
-    Material m;
-    if (b.name == "table") {
-      m.texture = tex_wood_;
-      m.color = Eigen::Vector4f(1, 1, 1, 1);
-    } else {
-      m.color = Eigen::Vector4f(0.3f, 0.3f, 0.32f, 1);
-    }
-    add(mesh_box_, b.pose, b.size, m);
-  }
   return items;
 }
 
-cv::Mat SceneRenderer::render_pinhole(const SimWorld& world, const Eigen::Isometry3d& world_M_camera) {
+void SceneRenderer::set_view(const SimWorld& world, const Eigen::Isometry3d& world_M_camera) {
   const Scenario& s = world.scenario();
   gl_->set_camera(lens_.render_camera(), world_M_camera);
   gl_->set_light(light_direction(s, world.time()), light_intensity_at(s, world.time()));
   // Shadows over the table and the robot in front of it (1.2 mm per texel).
   gl_->set_shadows(s.shadows, Eigen::Vector3d(0.45, 0.0, 0.5), 1.2);
+}
+
+cv::Mat SceneRenderer::render_pinhole(const SimWorld& world, const Eigen::Isometry3d& world_M_camera) {
+  set_view(world, world_M_camera);
   return gl_->render(scene(world, world_M_camera));
 }
 
@@ -192,6 +202,14 @@ cv::Mat SceneRenderer::render(const SimWorld& world, const ImageEffects& effects
 cv::Mat SceneRenderer::render(const SimWorld& world, const Eigen::Isometry3d& world_M_camera, const ImageEffects& effects,
                               cv::RNG& rng) {
   cv::Mat img = lens_.apply(render_pinhole(world, world_M_camera));
+  apply_effects(img, effects, noise_, rng);
+  return img;
+}
+
+cv::Mat SceneRenderer::render_gray(const SimWorld& world, const ImageEffects& effects, cv::RNG& rng) {
+  const Eigen::Isometry3d world_M_camera = world.link_pose(camera_.link);
+  set_view(world, world_M_camera);
+  cv::Mat img = lens_.apply(gl_->render_gray(scene(world, world_M_camera)));
   apply_effects(img, effects, noise_, rng);
   return img;
 }

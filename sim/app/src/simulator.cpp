@@ -300,8 +300,11 @@ void Simulator::capture() {
     fx.exposure_gain = s.exposure_gain;
     fx.blur_sigma = s.blur_sigma;
     fx.noise_sigma = s.image_noise_sigma;
-    const cv::Mat bgr = renderer_->render(*world_, fx, image_rng_);
-    img = from_mat(bgr, options_.pixelformat, t, options_.jpeg_quality);
+    // A GRAY camera's image is rendered gray (the luma at read-back, lens and
+    // sensor on one channel), not converted from a BGR image afterwards.
+    const cv::Mat m = options_.pixelformat == image_t::PIXEL_FORMAT_GRAY ? renderer_->render_gray(*world_, fx, image_rng_)
+                                                                         : renderer_->render(*world_, fx, image_rng_);
+    img = from_mat(m, options_.pixelformat, t, options_.jpeg_quality);
   }
   img.utime = t;
   image_metadata_t stamp;
@@ -351,9 +354,16 @@ void Simulator::scheduled_push() {
 bool Simulator::step() {
   const double dt = world_->dt();
   // Capture at the frame instants (exact in steps: 1/240 s physics, 15 or 10 fps camera).
+  bool published = false;
   if (world_->time() + 1e-9 >= next_capture_) {
     capture();
     next_capture_ += 1.0 / fps_;
+    // Without latency the image goes out at once, before this step's physics,
+    // gates and ROBOT_STATE (its SIM_TRUTH is then the world it was captured in).
+    while (!pending_.empty() && pending_.front().publish_at <= world_->time() + 1e-9) {
+      publish_frame();
+      published = true;
+    }
   }
   const Scenario& s = world_->scenario();
   arm_->update(utime(), dt, s.velocity_lag);
@@ -372,7 +382,6 @@ bool Simulator::step() {
   const bool over_table = tx > s.table_near_x && tx < s.table_near_x + s.table_depth && std::abs(ty) < s.table_width / 2;
   monitor_.update(wMo, s.box_size[2], s.table_height, over_table, dt);
   if (step_index_ % steps_per_state_ == 0 && out_.robot_state) out_.robot_state(robot_state());
-  bool published = false;
   while (!pending_.empty() && pending_.front().publish_at <= world_->time() + 1e-9) {
     publish_frame();
     published = true;

@@ -75,6 +75,7 @@ void SimWorld::build() {
   w.setGravity(btVector3(0, 0, -9.81));
   btContactSolverInfo& si = w.getSolverInfo();
   si.m_numIterations = options_.solver_iterations;
+  si.m_leastSquaresResidualThreshold = options_.solver_residual;
   si.m_timeStep = options_.dt;
 
   auto add_static_box = [&](const std::string& name, const Eigen::Vector3d& centre, const Eigen::Vector3d& size) {

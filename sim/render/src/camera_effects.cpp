@@ -73,7 +73,7 @@ void SensorNoise::apply(cv::Mat& image, double sigma, cv::RNG& rng) {
 void apply_effects(cv::Mat& image, const ImageEffects& fx, SensorNoise& noise, cv::RNG& rng) {
   if (fx.exposure_gain != 1.0) image.convertTo(image, -1, fx.exposure_gain, 0);
   if (fx.blur_sigma > 0.05) cv::GaussianBlur(image, image, cv::Size(0, 0), fx.blur_sigma);
-  noise.apply(image, fx.noise_sigma, rng);
+  noise.apply(image, image.channels() == 1 ? kGrayNoiseFactor * fx.noise_sigma : fx.noise_sigma, rng);
 }
 
 }  // namespace vsgrasp::sim

@@ -180,6 +180,12 @@ struct GlRenderer::Impl {
   bool shadows = false;
   Eigen::Vector3d shadow_centre = Eigen::Vector3d::Zero();
   double shadow_radius = 1.0;
+  // What the shadow map in use was drawn from: the light's view and every
+  // caster (mesh, model matrix). The same again draws the same map.
+  bool shadow_valid = false;
+  Eigen::Matrix4f shadow_lvp = Eigen::Matrix4f::Zero();
+  std::vector<std::pair<int, Eigen::Matrix4f>> shadow_casters, casters_now;
+  cv::Mat readback;  // BGRA, reused frame to frame (the images returned are fresh)
   struct GpuMesh {
     GLuint vao, vbo, ebo;
     GLsizei count;
@@ -468,6 +474,19 @@ Eigen::Matrix4f light_view_proj(const Eigen::Vector3f& towards_light, const Eige
 
 void GlRenderer::render_shadow_map(const std::vector<DrawItem>& items, const Eigen::Matrix4f& lvp) {
   Impl& g = *impl_;
+  g.casters_now.clear();
+  for (const DrawItem& it : items)
+    if (it.mesh >= 0 && it.mesh < static_cast<int>(g.meshes.size()) && it.casts_shadow)
+      g.casters_now.emplace_back(it.mesh, to_matrix(it.world_M_mesh, it.scale));
+  // A light that did not move over casters that did not move: the map in use is this one.
+  if (g.shadow_valid && lvp == g.shadow_lvp && g.casters_now == g.shadow_casters) {
+    ++shadow_reused_;
+    return;
+  }
+  ++shadow_passes_;
+  g.shadow_valid = true;
+  g.shadow_lvp = lvp;
+  std::swap(g.shadow_casters, g.casters_now);
   glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
   glViewport(0, 0, kShadowMapSize, kShadowMapSize);
   glClear(GL_DEPTH_BUFFER_BIT);
@@ -475,11 +494,9 @@ void GlRenderer::render_shadow_map(const std::vector<DrawItem>& items, const Eig
   glUniformMatrix4fv(g.d_light_view_proj, 1, GL_FALSE, lvp.data());
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(2.0f, 4.0f);
-  for (const DrawItem& it : items) {
-    if (it.mesh < 0 || it.mesh >= static_cast<int>(g.meshes.size()) || !it.casts_shadow) continue;
-    const Eigen::Matrix4f M = to_matrix(it.world_M_mesh, it.scale);
+  for (const auto& [mesh, M] : g.shadow_casters) {
     glUniformMatrix4fv(g.d_model, 1, GL_FALSE, M.data());
-    const auto& m = g.meshes[static_cast<std::size_t>(it.mesh)];
+    const auto& m = g.meshes[static_cast<std::size_t>(mesh)];
     glBindVertexArray(m.vao);
     glDrawElements(GL_TRIANGLES, m.count, GL_UNSIGNED_INT, nullptr);
   }
@@ -488,8 +505,18 @@ void GlRenderer::render_shadow_map(const std::vector<DrawItem>& items, const Eig
 }
 
 cv::Mat GlRenderer::render(const std::vector<DrawItem>& items) {
+  draw(items);
+  return read_back(3);
+}
+
+cv::Mat GlRenderer::render_gray(const std::vector<DrawItem>& items) {
+  draw(items);
+  return read_back(1);
+}
+
+void GlRenderer::draw(const std::vector<DrawItem>& items) {
   Impl& g = *impl_;
-  if (g.shadows) return render_shadowed(items);
+  if (g.shadows) return draw_shadowed(items);
   glBindFramebuffer(GL_FRAMEBUFFER, g.samples > 1 ? g.fbo_ms : g.fbo);
   glViewport(0, 0, width_, height_);
   glClearColor(background_.x(), background_.y(), background_.z(), 1.f);
@@ -502,10 +529,9 @@ cv::Mat GlRenderer::render(const std::vector<DrawItem>& items) {
   glUniform1i(g.u_texture, 0);
   glActiveTexture(GL_TEXTURE0);
   g.draw_lit(items, {g.u_model, g.u_normal, g.u_color, g.u_has_texture, g.u_ambient, g.u_specular, g.u_shininess});
-  return read_back();
 }
 
-cv::Mat GlRenderer::render_shadowed(const std::vector<DrawItem>& items) {
+void GlRenderer::draw_shadowed(const std::vector<DrawItem>& items) {
   Impl& g = *impl_;
   const Eigen::Matrix4f lvp = light_view_proj(g.light_dir, g.shadow_centre, g.shadow_radius);
   render_shadow_map(items, lvp);
@@ -527,10 +553,9 @@ cv::Mat GlRenderer::render_shadowed(const std::vector<DrawItem>& items) {
   glBindTexture(GL_TEXTURE_2D, g.shadow_map);
   glActiveTexture(GL_TEXTURE0);
   g.draw_lit(items, {l.u_model, l.u_normal, l.u_color, l.u_has_texture, l.u_ambient, l.u_specular, l.u_shininess});
-  return read_back();
 }
 
-cv::Mat GlRenderer::read_back() {
+cv::Mat GlRenderer::read_back(int channels) {
   Impl& g = *impl_;
   if (g.samples > 1) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo_ms);
@@ -538,9 +563,12 @@ cv::Mat GlRenderer::read_back() {
     glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo);
-  cv::Mat bgra(height_, width_, CV_8UC4), out;
-  glReadPixels(0, 0, width_, height_, GL_BGRA, GL_UNSIGNED_BYTE, bgra.data);
-  cv::cvtColor(bgra, out, cv::COLOR_BGRA2BGR);
+  // RGBA, the renderbuffer's own order: llvmpipe copies it out as it is
+  // (another order would be swizzled on the way); OpenCV converts from there.
+  g.readback.create(height_, width_, CV_8UC4);
+  cv::Mat out;
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, g.readback.data);
+  cv::cvtColor(g.readback, out, channels == 1 ? cv::COLOR_RGBA2GRAY : cv::COLOR_RGBA2BGR);
   if (glGetError() != GL_NO_ERROR) throw RenderError("OpenGL error while rendering");
   return out;
 }

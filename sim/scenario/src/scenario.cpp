@@ -278,8 +278,8 @@ Scenario scenario_from_message(const sim_scenario_t& m, int64_t seed, const std:
   if (!(s.box_mass > 0) || s.box_mass > 5) throw std::invalid_argument("box mass must be in (0, 5] kg");
   for (double d : s.box_size)
     if (!(d > 0.005 && d < 0.5)) throw std::invalid_argument("box sides must be in (0.005, 0.5) m");
-  if (s.hand_plate != "roundel" && s.hand_plate != "qr")
-    throw std::invalid_argument("hand plate must be 'roundel' or 'qr', got '" + s.hand_plate + "'");
+  if (s.hand_plate != "roundel" && s.hand_plate != "qr" && s.hand_plate != "none")
+    throw std::invalid_argument("hand plate must be 'roundel', 'qr' or 'none', got '" + s.hand_plate + "'");
   if (s.calibration_sigma < 0 || s.encoder_noise < 0 || s.velocity_lag < 0 || s.image_noise_sigma < 0 ||
       s.blur_sigma < 0 || s.light_intensity < 0 || s.exposure_gain <= 0)
     throw std::invalid_argument("noise, lag, lighting and exposure parameters must be non-negative");

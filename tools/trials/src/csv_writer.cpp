@@ -33,6 +33,8 @@ void write_trials_csv(std::ostream& os, const std::vector<TrialRecord>& records)
   os << ",holds,stale_commands,stale_vision_commands,stale_by_state,late_commands,watchdog_stops,real_time_factor";
   os << ",wall_s,reset_wall_s";
   os << ",push_time_s,push_hand_distance_m,push_dx_m,push_dy_m,push_onset_s,light_drop_time_s,occluder_time_s";
+  os << ",object_error_n,object_error_median_mm,object_error_p95_mm,object_not_tracking";
+  os << ",lost_pose_commands_base,lost_pose_commands_arm,contradicted_holds";
   os << "\n";
   for (const auto& r : records) {
     const bool g = r.spec.override_gain;
@@ -55,6 +57,9 @@ void write_trials_csv(std::ostream& os, const std::vector<TrialRecord>& records)
     for (double v : {d.push_time, d.push_hand_distance, d.push_dx, d.push_dy, d.push_onset, d.light_drop_time,
                      d.occluder_time})
       os << "," << csv_number(v);
+    os << "," << r.object_errors.size() << "," << csv_number(percentile_of(r.object_errors, 0.5) * 1e3) << ","
+       << csv_number(percentile_of(r.object_errors, 0.95) * 1e3) << "," << r.object_not_tracking;
+    os << "," << r.lost_pose_commands_base << "," << r.lost_pose_commands_arm << "," << r.contradicted_holds;
     os << "\n";
   }
 }

@@ -42,6 +42,8 @@ std::vector<ProcessCommand> job_process_commands(const std::string& bin_dir, con
   if (!net.realtime && !link && net.lockstep_timeout > 0)
     wanted[0].argv.insert(wanted[0].argv.end(), {"--lockstep-timeout", std::to_string(net.lockstep_timeout)});
   if (!net.servo_config.empty()) wanted[3].argv.insert(wanted[3].argv.end(), {"--config", net.servo_config});
+  if (!net.hand_mask.empty()) wanted[2].argv.insert(wanted[2].argv.end(), {"--hand-mask", net.hand_mask});
+  if (net.hand_plate == "none") wanted[1].argv.insert(wanted[1].argv.end(), {"--detector", "mbt"});
   if (!link && !net.image_format.empty())
     wanted[0].argv.insert(wanted[0].argv.end(), {"--format", net.image_format});
   if (link)
@@ -162,8 +164,13 @@ bool Job::start_processes(std::string* why) {
       if (recorder_) recorder_->on_servo_status(m);
     });
     node_->subscribe<tracked_pose_t>("HAND_POSE", [this](const tracked_pose_t&, const MessageInfo&) { have_hand_ = true; });
-    node_->subscribe<tracked_pose_t>("OBJECT_POSE",
-                                     [this](const tracked_pose_t&, const MessageInfo&) { have_object_ = true; });
+    node_->subscribe<tracked_pose_t>("OBJECT_POSE", [this](const tracked_pose_t& m, const MessageInfo&) {
+      have_object_ = true;
+      if (recorder_) recorder_->on_object_pose(m);
+    });
+    node_->subscribe<sim_truth_t>("SIM_TRUTH", [this](const sim_truth_t& m, const MessageInfo&) {
+      if (recorder_) recorder_->on_sim_truth(m);
+    });
   }
   have_sim_ = have_servo_ = have_hand_ = have_object_ = false;
   for (const auto& c : cmds) {
@@ -251,7 +258,8 @@ TrialRecord Job::run_trial_untimed(const TrialSpec& spec) {
   const TrialSpec none = spec;
   node_->publish("SERVO_CONTROL", make_servo_control(servo_control_t::COMMAND_RESET, none, sim_.utime));
   const int64_t episode_before = have_sim_ ? sim_.episode : -1;
-  const sim_control_t reset = make_sim_reset(spec.seed, sim_.utime, config_.profile, config_.disturb);
+  sim_control_t reset = make_sim_reset(spec.seed, sim_.utime, config_.profile, config_.disturb);
+  if (!config_.network.hand_plate.empty()) reset.scenario.hand_plate = config_.network.hand_plate;
   rec.set_disturbances(drawn_disturbances(reset));
   node_->publish("SIM_CONTROL", reset);
   std::string dead;

@@ -166,6 +166,8 @@ int main(int argc, char** argv) {
     c.network.image_format = o.image_format;
     c.network.lockstep_timeout = o.lockstep_timeout;
     c.network.servo_config = o.servo_config.empty() ? "" : fs::absolute(o.servo_config).string();
+    c.network.hand_mask = o.hand_mask;
+    c.network.hand_plate = o.hand_plate;
     c.profile = o.profile;
     c.disturb = o.disturb_bits;
     if (o.relay) {
@@ -262,6 +264,9 @@ int main(int argc, char** argv) {
   for (const auto& g : groups)
     log_info(g.group, ": ", format_rate(g.successes, g.n), " successes, time to grasp ",
              format_mean_median(g.time_to_grasp), " s");
+  for (const auto& g : groups)
+    if (const std::string line = object_error_line(g); !line.empty()) log_info(g.group, ": ", line);
+  for (const auto& g : groups) log_info(g.group, ": ", pose_safety_line(g));
   log_info("wrote ", (out / "summary.md").string());
   if (info.interrupted) return 130;
   return (info.completed < info.planned || harness > 0) ? 1 : 0;

@@ -91,6 +91,9 @@ void write_summary_markdown(std::ostream& os, const TrialsOptions& o, const std:
   write_table2(os, groups);
   int harness = 0;
   for (const auto& g : groups) harness += g.harness_errors;
+  for (const auto& g : groups)
+    if (const std::string line = object_error_line(g); !line.empty()) os << "\n" << g.group << ": " << line << ".\n";
+  for (const auto& g : groups) os << "\n" << g.group << ": " << pose_safety_line(g) << ".\n";
   if (harness > 0)
     os << "\n" << harness << " trial(s) could not be run (a process died or did not answer): not counted above, "
        << "see trials.csv.\n";

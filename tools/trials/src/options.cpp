@@ -130,6 +130,13 @@ ParseResult parse_trials_arguments(const std::vector<std::string>& args) {
   app.add_option("--servo-config", o.servo_config,
                  "servo settings (YAML) for every trial, passed to vsgrasp-servo --config (default: its servo.yaml)")
       ->check(CLI::ExistingFile);
+  app.add_option("--hand-mask", o.hand_mask,
+                 "the object tracker's hand mask (vsgrasp-object-tracker --hand-mask): on or off (default: its own, off)")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--hand-plate", o.hand_plate,
+                 "the hand's marker plate in every trial: roundel, qr or none (none: no markers, the hand tracker runs "
+                 "--detector mbt; default: the scenario's, roundel)")
+      ->check(CLI::IsMember({"roundel", "qr", "none"}));
   app.add_flag("--sweep-only", o.sweep_only, "run only the --sweep-linf groups, not the main group");
   app.add_flag("--latency", o.latency,
                "record the loop's latency in wall time per stage (capture, trackers, servo) into OUT/latency.json");

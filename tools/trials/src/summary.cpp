@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace vsgrasp::trials {
 
@@ -19,6 +20,24 @@ Stats stats_of(std::vector<double> v) {
   s.min = v.front();
   s.max = v.back();
   return s;
+}
+
+std::string object_error_line(const GroupSummary& g) {
+  if (g.object_errors_mm.empty() && g.object_not_tracking == 0) return "";
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "object pose during ARM_SERVO (OBJECT_POSE against SIM_TRUTH): median %.1f mm, 95th percentile %.1f mm "
+                "over %zu TRACKING images (%d not TRACKING)",
+                percentile_of(g.object_errors_mm, 0.5), percentile_of(g.object_errors_mm, 0.95), g.object_errors_mm.size(),
+                g.object_not_tracking);
+  return buf;
+}
+
+std::string pose_safety_line(const GroupSummary& g) {
+  return "commands computed from a LOST object pose: " + std::to_string(g.lost_pose_commands_base) +
+         " in BASE_APPROACH, " + std::to_string(g.lost_pose_commands_arm) + " in ARM_SERVO (the latched mode does not "
+         "use the live pose there); " + std::to_string(g.contradicted_holds) +
+         " HOLD cycles on an object pose that contradicted the followed one";
 }
 
 std::vector<GroupSummary> summarise(const std::vector<TrialRecord>& records) {
@@ -45,6 +64,11 @@ std::vector<GroupSummary> summarise(const std::vector<TrialRecord>& records) {
       if (r.success) ++s.successes;
       else s.failure_causes[failure_category(r.failure_cause)]++;
       total.push_back(r.total_time);
+      for (double e : r.object_errors) s.object_errors_mm.push_back(e * 1e3);
+      s.object_not_tracking += r.object_not_tracking;
+      s.lost_pose_commands_base += r.lost_pose_commands_base;
+      s.lost_pose_commands_arm += r.lost_pose_commands_arm;
+      s.contradicted_holds += r.contradicted_holds;
       if (r.reached_grasp) {
         ++s.reached_grasp;
         ttg.push_back(r.time_to_grasp);

@@ -1,11 +1,22 @@
 #include "vsgrasp/trials/trial_record.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 
 #include "vsgrasp/sim_status_t.hpp"
 
 namespace vsgrasp::trials {
+
+double percentile_of(std::vector<double> v, double q) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const double rank = std::ceil(q * static_cast<double>(v.size()));
+  const std::size_t k = static_cast<std::size_t>(std::max(1.0, rank)) - 1;
+  return v[std::min(k, v.size() - 1)];
+}
 
 int64_t stale_in_vision_states(const TrialRecord& r) {
   int64_t n = 0;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace vsgrasp::trials {
 
@@ -93,6 +94,17 @@ void TrialRecorder::on_servo_status(const servo_status_t& m) {
     for (std::size_t j = 0; j < kArmJointNames.size(); ++j)
       if (m.command_name[i] == kArmJointNames[j]) c.arm_velocity[j] = m.command_velocity[i];
   record_.cycles.push_back(c);
+  // Commands computed from a LOST object pose, and holds on a contradicted one.
+  if (m.state == S::STATE_HOLD && m.transition_reason.find("contradicts") != std::string::npos)
+    ++record_.contradicted_holds;
+  if (m.state == S::STATE_BASE_APPROACH || m.state == S::STATE_ARM_SERVO) {
+    bool moves = false;
+    for (std::size_t i = 0; i < n; ++i) moves = moves || m.command_velocity[i] != 0.0;
+    const auto seen = std::find_if(object_status_.rbegin(), object_status_.rend(),
+                                   [&](const auto& p) { return p.first == m.source_utime; });
+    if (moves && seen != object_status_.rend() && seen->second != tracked_pose_t::STATUS_TRACKING)
+      ++(m.state == S::STATE_BASE_APPROACH ? record_.lost_pose_commands_base : record_.lost_pose_commands_arm);
+  }
 
   if (std::isfinite(m.min_joint_limit_margin) &&
       !(m.min_joint_limit_margin >= record_.min_joint_limit_margin))  // also replaces NaN
@@ -180,6 +192,49 @@ void TrialRecorder::on_sim_status(const sim_status_t& m) {
     finish(m.utime, fmt::format("timeout after {:.1f} s sim in {}", limits_.timeout_s,
                                 servo_started_ ? state_name_ : std::string("IDLE (servo never started)")));
   }
+}
+
+void TrialRecorder::on_sim_truth(const sim_truth_t& m) {
+  if (phase_ != Phase::Running) return;
+  truths_.push_back(m);
+  while (truths_.size() > 16) truths_.pop_front();
+}
+
+void TrialRecorder::on_object_pose(const tracked_pose_t& m) {
+  if (phase_ == Phase::Running) {
+    object_status_.emplace_back(m.source_utime, m.status);
+    while (object_status_.size() > 32) object_status_.pop_front();
+  }
+  if (phase_ != Phase::Running || !servo_started_ || state_ != S::STATE_ARM_SERVO) return;
+  if (m.status != tracked_pose_t::STATUS_TRACKING) {
+    ++record_.object_not_tracking;
+    return;
+  }
+  const sim_truth_t* best = nullptr;
+  int64_t best_dt = 0;
+  for (const auto& t : truths_) {
+    const int64_t dt = std::llabs(t.utime - m.source_utime);
+    if (!best || dt < best_dt) best = &t, best_dt = dt;
+  }
+  if (!best || best_dt > 50000) return;
+  // cMo = wMc^-1 wMo with the quaternions (w, x, y, z) of pose_t.
+  auto rot = [](const pose_t& p, const double v[3], double out[3]) {
+    const double w = p.quaternion[0], x = p.quaternion[1], y = p.quaternion[2], z = p.quaternion[3];
+    const double R[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                            {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+                            {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
+    for (int i = 0; i < 3; ++i) out[i] = R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2];
+  };
+  // The box's origin in the camera: Rc^T (p_o - p_c), with Rc^T v = rot(conj q_c, v).
+  pose_t conj = best->wMc;
+  for (int i = 1; i < 4; ++i) conj.quaternion[i] = -conj.quaternion[i];
+  const double d[3] = {best->wMo.translation[0] - best->wMc.translation[0], best->wMo.translation[1] - best->wMc.translation[1],
+                       best->wMo.translation[2] - best->wMc.translation[2]};
+  double c_o[3];
+  rot(conj, d, c_o);
+  double e2 = 0;
+  for (int i = 0; i < 3; ++i) e2 += (m.pose.translation[i] - c_o[i]) * (m.pose.translation[i] - c_o[i]);
+  record_.object_errors.push_back(std::sqrt(e2));
 }
 
 void TrialRecorder::abort(const std::string& cause) {

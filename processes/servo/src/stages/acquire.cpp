@@ -15,8 +15,23 @@
 // acquire_turn_threshold, the base turns towards it (on odometry, to the yaw
 // the bearing gave, so both modes turn alike) while the head turns back by
 // as much (feed-forward), so that the object stays in view; then BASE_APPROACH.
+//
+// From afar (the box under 30 px wide beyond about 1.1 m, where the
+// model-based initialiser finds no pose), the far approach: the object
+// tracker's far fixes (INITIALISING with a coarse cMo, far_fix.hpp) give the
+// direction the box is seen in; that ray, from the camera's pose at the
+// image's head angles, meets the horizontal plane of the box's centre (its
+// height in the base frame from the teach: the table does not move) where the
+// box stands, a range PnP on a 25 px box gives only to a tenth. Two fixes
+// that agree (kFarAgreement, in the odometry frame), the base turns towards
+// that point and drives to kFarStopRange from it, the head looking at it;
+// there it waits kFarDwell for the initialiser. A goal reached without
+// TRACKING is abandoned (its fixes ignored from then on: a distractor's) and
+// the head search goes on. Nothing here is ever servoed on: TRACKING alone
+// ends ACQUIRE.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "stages/motion.hpp"
@@ -59,6 +74,98 @@ Eigen::Vector2d look_direction(const StageContext& c, int i, int* count) {
   }
   *count = static_cast<int>(yaws.size());
   return Eigen::Vector2d(yaws[static_cast<std::size_t>(std::clamp(i, 0, *count - 1))], pitch);
+}
+
+// The far approach's figures. kFarStopRange: the base origin this far from
+// the box on the floor puts the camera about 1 m from it, inside the range
+// where the initialiser finds a pose (to 1.15 m).
+constexpr double kFarAgreement = 0.15;   // m between two fixes on the floor
+constexpr double kFarStopRange = 0.95;   // m, base origin to the box on the floor
+constexpr double kFarMaxLinear = 0.25;   // m/s
+constexpr double kFarTurnGain = 1.5;     // 1/s on the bearing
+constexpr double kFarDriveBearing = 0.5; // rad: beyond, the base turns on the spot first
+constexpr double kFarFixMaxAge = 3.0;    // s: older, the goal is not driven to
+constexpr double kFarDwell = 4.0;        // s stopped near the goal before it is abandoned
+constexpr double kFarAbandonRadius = 0.3; // m
+
+// Where the far fix of object.far puts the box on the floor, odometry frame;
+// nothing if its ray does not meet the box's plane ahead of the camera.
+std::optional<Eigen::Vector2d> far_fix_on_floor(const StageContext& c) {
+  const PoseInput& object = c.in.object;
+  const vpHomogeneousMatrix bMc = c.kin.bMc(head_at(c, object.source_utime));
+  const vpHomogeneousMatrix bMo_taught = c.kin.bMc(Eigen::Vector2d(c.offset.head_yaw, c.offset.head_pitch)) * c.offset.cMdBox;
+  const vpHomogeneousMatrix bMo = bMc * *object.far;
+  const Eigen::Vector3d o(bMc[0][3], bMc[1][3], bMc[2][3]);
+  Eigen::Vector3d d(bMo[0][3] - o[0], bMo[1][3] - o[1], bMo[2][3] - o[2]);
+  const double range = d.norm();
+  if (!(range > 0)) return std::nullopt;
+  d /= range;
+  // Down towards the box's plane, and not beyond twice the PnP range (a ray
+  // nearly level meets it far away: then that range is all there is).
+  Eigen::Vector3d p = o + range * d;
+  if (d[2] < -1e-3) {
+    const double s = (bMo_taught[2][3] - o[2]) / d[2];
+    if (s > 0 && s < 2 * range) p = o + s * d;
+  }
+  const vpHomogeneousMatrix w = wMb(c.in.robot) * vpHomogeneousMatrix(p[0], p[1], p[2], 0, 0, 0);
+  return Eigen::Vector2d(w[0][3], w[1][3]);
+}
+
+// One cycle of the far approach, or nothing (no goal: the head search goes on).
+std::optional<StageStep> far_approach(const StageContext& c, AcquireScratch& s) {
+  const PoseInput& object = c.in.object;
+  const RobotInput& robot = c.in.robot;
+  if (object.far && object.source_utime != s.far_utime) {
+    s.far_utime = object.source_utime;
+    if (const std::optional<Eigen::Vector2d> g = far_fix_on_floor(c)) {
+      bool abandoned = false;
+      for (const Eigen::Vector2d& a : s.far_abandoned) abandoned = abandoned || (a - *g).norm() < kFarAbandonRadius;
+      if (!abandoned) {
+        if (s.far_goal && (*s.far_goal - *g).norm() < kFarAgreement) {
+          ++s.far_agreeing;
+          *s.far_goal = 0.5 * (*s.far_goal + *g);  // the later fix weighs more: the base moves towards it
+        } else if (s.far_arrived_utime == 0) {
+          s.far_goal = *g;
+          s.far_agreeing = 1;
+        }
+      }
+    }
+  }
+  if (!s.far_goal || s.far_agreeing < 2) return std::nullopt;
+  if (s.far_arrived_utime == 0 && (c.now - s.far_utime) * 1e-6 > kFarFixMaxAge) {
+    s.far_goal.reset();
+    s.far_agreeing = 0;
+    return std::nullopt;
+  }
+  // The goal in the base frame.
+  const vpHomogeneousMatrix bMg = wMb(robot).inverse() * vpHomogeneousMatrix((*s.far_goal)[0], (*s.far_goal)[1], 0, 0, 0, 0);
+  const double gx = bMg[0][3], gy = bMg[1][3], r = std::hypot(gx, gy), bearing = std::atan2(gy, gx);
+  StageStep step;
+  if (s.far_arrived_utime == 0 && r > kFarStopRange) {
+    step.motion.base[2] = std::clamp(kFarTurnGain * bearing, -c.config.search_base_wz, c.config.search_base_wz);
+    if (std::abs(bearing) < kFarDriveBearing)
+      step.motion.base[0] = std::min(kFarMaxLinear, r - kFarStopRange + 0.05) * std::cos(bearing);
+  } else if (s.far_arrived_utime == 0) {
+    s.far_arrived_utime = c.now;
+  }
+  if (s.far_arrived_utime != 0 && (c.now - s.far_arrived_utime) * 1e-6 > kFarDwell) {
+    s.far_abandoned.push_back(*s.far_goal);
+    s.far_goal.reset();
+    s.far_agreeing = 0;
+    s.far_arrived_utime = 0;
+    s.look = 0;
+    s.arrived_utime = 0;
+    return std::nullopt;
+  }
+  // The head at the box: its centre on the plane, in the torso frame.
+  const vpHomogeneousMatrix bMc = c.kin.bMc(robot.head), tMc = c.kin.tMc(robot.head);
+  const vpHomogeneousMatrix bMo_taught = c.kin.bMc(Eigen::Vector2d(c.offset.head_yaw, c.offset.head_pitch)) * c.offset.cMdBox;
+  const vpHomogeneousMatrix tMp = tMc * bMc.inverse() * vpHomogeneousMatrix(gx, gy, bMo_taught[2][3], 0, 0, 0);
+  step.motion.head = head_look_at(c, Eigen::Vector3d(tMp[0][3], tMp[1][3], tMp[2][3]));
+  step.motion.head[0] = std::clamp(step.motion.head[0] - step.motion.base[2], -c.config.search_head_speed, c.config.search_head_speed);
+  s.turn_to.reset();  // a search turn gives way
+  s.turn_to_object = false;
+  return step;
 }
 
 // The base turning to s.turn_to on odometry: wz, and the head's yaw rate that keeps its gaze.
@@ -114,6 +221,7 @@ StageStep acquire(const StageContext& c, AcquireScratch& s) {
     return step;
   }
   s.frames = 0;
+  if (std::optional<StageStep> far = far_approach(c, s)) return *far;
   if (turning) {
     // Still turning (towards the object, which went out of view, or a search
     // turn): the head keeps its direction in the world.

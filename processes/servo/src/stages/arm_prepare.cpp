@@ -4,7 +4,8 @@
 //   Look          looks at the object averaged and latched (the open loop:
 //                 its one look), the taught offset's symmetric version chosen,
 //                 the pre-grasp and grasp poses checked for reach, waypoints set;
-//   Rise          the hand up to the pre-grasp height, short of the object;
+//   Rise          the hand up to the pre-grasp height, short of the object
+//                 (straight up first while it is below that height);
 //   Across        across to the pre-grasp pose, hand open; ARM_SERVO once the
 //                 hand is TRACKING there (the open loop goes on at once).
 // PBVS hands over to ARM_SERVO earlier, in Rise or Across, as soon as the
@@ -13,7 +14,8 @@
 // The looks pair each object pose with the head angles read when its image
 // was captured (the image is older than the latest reading by the latency).
 // The two waypoints keep the hand and its open fingers (they point forward,
-// 8-10 cm past the palm) from sweeping through the object.
+// 8-10 cm past the palm) from sweeping through the object. Their moves keep
+// the joints prepare_limit_margin off their limits (rates_off_limits).
 #include <algorithm>
 #include <cmath>
 
@@ -21,6 +23,7 @@
 #include "stages/stage.hpp"
 #include "text.hpp"
 #include "vsgrasp/robot_model/inverse_kinematics.hpp"
+#include "vsgrasp/servo/joint_limit_avoidance.hpp"
 #include "vsgrasp/servo/stage_needs.hpp"
 
 namespace vsgrasp::servo::stages {
@@ -98,13 +101,42 @@ std::optional<Transition> handover(const StageContext& c, const GraspPlan& plan)
                     "hand TRACKING " + fixed(d * 1e3, 0) + " mm from the pre-grasp pose: stage 2 takes over"};
 }
 
+// The waypoint move's rates kept off the joint limits (rates_off_limits on
+// the weighted nominal Jacobian of cartesian_move): the task is the twist the
+// unbounded rates would give, the clamped joints' share of it is taken by the others.
+Eigen::VectorXd off_limits(const StageContext& c, const Eigen::VectorXd& qdot) {
+  const ServoConfig& k = c.config;
+  const Eigen::VectorXd& q = c.in.robot.arm;
+  const Eigen::Matrix<double, 6, 1> w = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(k.hand_move_weights);
+  const Eigen::MatrixXd J = w.asDiagonal() * c.kin.gripper().jacobian_base(q);
+  return rates_off_limits(J, J * qdot, qdot, q, c.kin.arm().lower(), c.kin.arm().upper(), k.prepare_limit_margin,
+                          k.prepare_limit_gain);
+}
+
+// The arm still on its way to the carry posture (a fast base stops before
+// the arm is there, the hand 15 cm low beside the box): more than
+// carry_tolerance from it in some joint, and the hand below the rise's via
+// point by more than rise_first_tolerance (the via point itself, before a plan).
+bool short_of_carry(const StageContext& c, const Eigen::VectorXd& q_carry, const GraspRun& run) {
+  const ServoConfig& k = c.config;
+  if ((c.in.robot.arm - q_carry).cwiseAbs().maxCoeff() < k.carry_tolerance) return false;
+  if (!run.plan) return true;
+  return c.kin.tMh(c.in.robot.arm)[2][3] < run.plan->tMh_up[2][3] - k.rise_first_tolerance;
+}
+
 }  // namespace
 
-StageStep arm_prepare(const StageContext& c, ArmPrepareScratch& s, GraspRun& run) {
+StageStep arm_prepare(const StageContext& c, ArmPrepareScratch& s, GraspRun& run, const Eigen::VectorXd& q_carry) {
   const ServoConfig& k = c.config;
   StageStep step;
   const Eigen::Vector2d head_taught(c.offset.head_yaw, c.offset.head_pitch);
   step.motion.head = head_to(c, head_taught, k.prepare_head_gain);
+  // The carry posture finished while the head turns and looks, and before the
+  // rise's Cartesian move starts (its first cycle sets best_distance; the rise
+  // itself leaves the carry posture, which must not call the arm back).
+  const bool rising = s.phase == Phase::Across || (s.phase == Phase::Rise && std::isfinite(s.best_distance));
+  const bool carrying = !c.open_loop() && !rising && short_of_carry(c, q_carry, run);
+  if (carrying) step.motion.arm = joint_move(c, q_carry);
   switch (s.phase) {
     case Phase::HeadToTaught:
       if ((head_taught - c.in.robot.head).cwiseAbs().maxCoeff() < k.head_tolerance) s.phase = Phase::Look;
@@ -123,8 +155,25 @@ StageStep arm_prepare(const StageContext& c, ArmPrepareScratch& s, GraspRun& run
       return step;
     }
     case Phase::Rise: {
-      double dist = 0;
-      step.motion.arm = cartesian_move(c, run.plan->tMh_up, &dist);
+      if (carrying) {
+        step.motion.head = stage2_head(c, *run.plan);
+        s.progress_utime = c.now;  // the via point's stall time starts after
+        return step;
+      }
+      // A hand below the pre-grasp height (the arm still on its way to the
+      // carry posture when a fast base stops: 15 cm low) rises straight up
+      // first: the diagonal to the via point swept the fingers into the box.
+      const vpHomogeneousMatrix tMh = c.kin.tMh(c.in.robot.arm);
+      vpHomogeneousMatrix target = run.plan->tMh_up;
+      if (tMh[2][3] < target[2][3] - k.rise_first_tolerance) {
+        target[0][3] = tMh[0][3];
+        target[1][3] = tMh[1][3];
+      }
+      double ignored = 0;
+      step.motion.arm = off_limits(c, cartesian_move(c, target, &ignored));
+      const double dist = std::sqrt(std::pow(tMh[0][3] - run.plan->tMh_up[0][3], 2) +
+                                    std::pow(tMh[1][3] - run.plan->tMh_up[1][3], 2) +
+                                    std::pow(tMh[2][3] - run.plan->tMh_up[2][3], 2));
       step.motion.head = stage2_head(c, *run.plan);
       // A via point: near enough, or no longer getting nearer (the arm's reach).
       if (dist < s.best_distance - k.via_point_progress) {
@@ -140,7 +189,7 @@ StageStep arm_prepare(const StageContext& c, ArmPrepareScratch& s, GraspRun& run
     default: break;
   }
   double dist = 0;
-  step.motion.arm = cartesian_move(c, run.plan->tMh_pre, &dist);
+  step.motion.arm = off_limits(c, cartesian_move(c, run.plan->tMh_pre, &dist));
   step.motion.head = stage2_head(c, *run.plan);
   if ((step.next = handover(c, *run.plan))) {
     step.motion.arm.setZero();

@@ -12,7 +12,8 @@
 // its direction kept. First to approach_height above the grasp pose
 // (Approach: until the error across the approach axis and the tilt are
 // small), then straight down (Descent); GRASP when converged, settled, or
-// resting on the object's top.
+// resting on the object's top and aligned across the approach axis (the
+// contact holds the height).
 #include <cmath>
 
 #include "stages/motion.hpp"
@@ -68,18 +69,40 @@ StageStep arm_servo(const StageContext& c, ArmServoScratch& s, const GraspPlan& 
   }
 
   // Contact: the palm resting on the object's top stops the descent short of
-  // a target that the trackers place a few mm low. The hand is then where the
-  // grasp needs it: no progress for stall_time, above the target (h* z > 0),
-  // within stall_translation.
-  if (et < s.best_error - k.descent_progress) {
-    s.best_error = et;
-    s.progress_utime = c.now;
+  // a target that the trackers place a few mm low. The hand is then at the
+  // grasp height: no progress for contact_time, above the target (h* z > 0),
+  // within stall_translation. From then on the height is the contact's: the
+  // law runs on the error without its h* z (no pushing down, which drags and
+  // tilts the hand) and aligns the hand across the approach axis and in tilt.
+  if (s.contact_since == 0) {
+    if (et < s.best_error - k.descent_progress) {
+      s.best_error = et;
+      s.progress_utime = c.now;
+    }
+    const bool resting = static_cast<double>(c.now - s.progress_utime) * 1e-6 > k.contact_time &&
+                         et < k.stall_translation && out.error[2] > 0 && er < k.settle_rotation;
+    if (resting) {
+      s.contact_since = c.now;
+      converged_cycles = 0;
+    }
   }
-  const bool blocked = static_cast<double>(c.now - s.progress_utime) * 1e-6 > k.stall_time &&
-                       et < k.stall_translation && out.error[2] > 0 && er < k.settle_rotation;
-  if (blocked) {
-    step.motion.arm.setZero();
-    step.next = Transition{S::STATE_GRASP, "stage 2 blocked on the object's top: " + mm_deg(et, er)};
+  if (s.contact_since != 0) {
+    vpHomogeneousMatrix hsMh_across = hsMh;
+    if (hsMh_across[2][3] > 0) hsMh_across[2][3] = 0;
+    step.motion.arm =
+        saturate_keep_direction(pbvs.compute(hsMh_across, q).qdot, Eigen::VectorXd::Constant(5, k.arm_max_speed));
+    const double across = out.error.head<2>().norm();
+    const std::string how = "across " + fixed(across * 1e3, 2) + " mm, height " + fixed(out.error[2] * 1e3, 2) +
+                            " mm, " + fixed(er * 180 / M_PI, 2) + " deg";
+    const bool aligned = across < k.arm_tolerance_translation && er < k.arm_tolerance_rotation;
+    converged_cycles = aligned ? converged_cycles + 1 : 0;
+    if (converged_cycles >= k.arm_converged_cycles) {
+      step.motion.arm.setZero();
+      step.next = Transition{S::STATE_GRASP, "stage 2 aligned resting on the object's top: " + how};
+    } else if (static_cast<double>(c.now - s.contact_since) * 1e-6 > k.contact_settle_time) {
+      step.motion.arm.setZero();
+      step.next = Transition{S::STATE_GRASP, "stage 2 resting on the object's top: " + how};
+    }
     return step;
   }
   const bool tight = et < k.arm_tolerance_translation && er < k.arm_tolerance_rotation;

@@ -1,12 +1,14 @@
 // HOLD and the time-outs, checked in every running cycle before the state's
 // body. A state whose needs (stage_needs.hpp) are not met goes to HOLD: zero
-// velocity in that very cycle; HOLD resumes the held state, with its progress,
+// velocity in that very cycle; so does, in follow mode's ARM_SERVO, an object
+// pose that contradicts the followed one (stages/follow.hpp). HOLD resumes the held state, with its progress,
 // as soon as they are met again, and fails after hold_timeout. The time spent
 // in HOLD does not count against the held state's own time-out.
 #include "stages/hold.hpp"
 
 #include <cmath>
 
+#include "stages/follow.hpp"
 #include "text.hpp"
 #include "vsgrasp/servo/stage_needs.hpp"
 
@@ -30,14 +32,16 @@ Guard guard(const ServoState& s, const ServoConfig& config, int64_t now) {
   using A = Guard::Action;
   if (s.state == S::STATE_HOLD) {
     // The scratch is still the held stage's, and so is its phase.
-    const std::string why = unmet_need(stage_needs(s.hold.resume, config.mode, s.phase()), s.inputs, config, now);
+    std::string why = unmet_need(stage_needs(s.hold.resume, config.mode, s.phase()), s.inputs, config, now);
+    if (why.empty()) why = follow_contradiction(s, config, s.hold.resume);
     const double held = static_cast<double>(now - s.hold.since) * 1e-6;
     if (why.empty()) return {A::Resume, "inputs back after " + fixed(held, 2) + " s in HOLD"};
     if (held > config.hold_timeout) return {A::Fail, "gave up after " + fixed(held, 1) + " s in HOLD: " + why};
     if (why != s.hold.reason) return {A::UpdateReason, why};
     return {};
   }
-  const std::string why = unmet_need(stage_needs(s.state, config.mode, s.phase()), s.inputs, config, now);
+  std::string why = unmet_need(stage_needs(s.state, config.mode, s.phase()), s.inputs, config, now);
+  if (why.empty()) why = follow_contradiction(s, config, s.state);
   if (!why.empty()) return {A::EnterHold, why};
   const double t = s.time_in_state(now);
   if (t > state_timeout(s.state, config))

@@ -61,7 +61,12 @@ Eigen::VectorXd cartesian_move(const StageContext& c, const vpHomogeneousMatrix&
 }
 
 vpHomogeneousMatrix stage2_cMo(const StageContext& c, const GraspPlan& plan) {
-  if (!c.config.latch_object) return c.in.object.M;
+  if (!c.config.latch_object) {
+    // Follow mode: the followed object (torso frame, stages/follow.cpp) in the
+    // current camera; the tracker's own pose before the first one is followed.
+    if (plan.follow.anchored()) return c.kin.tMc(c.in.robot.head).inverse() * plan.follow.tMo();
+    return c.in.object.M;
+  }
   // Exact while the head is at the latch angles; if it has moved, the nominal
   // head model carries the latched pose into the current camera.
   return c.kin.tMc(c.in.robot.head).inverse() * c.kin.tMc(plan.head_at_latch) * plan.cMo_latched;
@@ -85,7 +90,7 @@ Eigen::Vector2d stage2_head(const StageContext& c, const GraspPlan& plan) {
   // object is carried into the moved camera by the nominal head model, which
   // costs about (head motion) x (head calibration error) x (distance): 2 mm
   // for 0.15 rad of motion with 2 deg of error at 0.4 m.
-  if (!c.config.latch_object && !c.in.object.tracking()) return Eigen::Vector2d::Zero();
+  if (!c.config.latch_object && !plan.follow.anchored() && !c.in.object.tracking()) return Eigen::Vector2d::Zero();
   const vpHomogeneousMatrix tMc = c.kin.tMc(c.in.robot.head);
   const vpHomogeneousMatrix tMg = tMc * stage2_cMo(c, plan) * plan.oMh_star;  // the grasp point
   // The hand as tracked, else where the nominal model puts it.

@@ -29,7 +29,8 @@ Eigen::VectorXd joint_move(const StageContext& c, const Eigen::VectorXd& target)
 Eigen::VectorXd cartesian_move(const StageContext& c, const vpHomogeneousMatrix& tMh_target, double* distance);
 
 // Stage 2's object in the current camera: the latched look carried along the
-// head's motion by the nominal head model (latch_object), else the tracker's.
+// head's motion by the nominal head model (latch_object), else the followed
+// object (plan.follow, carried likewise), else the tracker's.
 vpHomogeneousMatrix stage2_cMo(const StageContext& c, const GraspPlan& plan);
 // Stage 2's hand in the current camera at the latest joint readings: the
 // tracked cMh carried from its image's capture time by the joints' motion

@@ -54,7 +54,8 @@ StageStep acquire(const StageContext& c, AcquireScratch& s);
 // q_carry: the arm posture carried while the base drives.
 StageStep base_approach(const StageContext& c, BaseApproachScratch& s, GraspRun& run, BasePbvs& pbvs,
                         const Eigen::VectorXd& q_carry, TaskStatus& task, int& converged_cycles);
-StageStep arm_prepare(const StageContext& c, ArmPrepareScratch& s, GraspRun& run);
+// q_carry: the carry posture, finished first if the base stopped before the arm reached it.
+StageStep arm_prepare(const StageContext& c, ArmPrepareScratch& s, GraspRun& run, const Eigen::VectorXd& q_carry);
 StageStep arm_servo(const StageContext& c, ArmServoScratch& s, const GraspPlan& plan, ArmPbvs& pbvs,
                     TaskStatus& task, int& converged_cycles);
 StageStep open_loop_descent(const StageContext& c, ArmServoScratch& s, const GraspPlan& plan, TaskStatus& task);

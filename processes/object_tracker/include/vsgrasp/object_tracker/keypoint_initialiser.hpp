@@ -54,6 +54,18 @@ struct InitialiserParams {
   double min_distance = 0.1, max_distance = 3.0;  // m, plausible camera-to-object range
   double max_tilt_deg = 35;             // the box's z axis from the camera's vertical plane (<= 0: not checked)
   double min_inlier_extent = 0.3;       // inliers' image extent / the projected model's, in u and in v (larger of the two)
+  // The far fix: when no pose passes, a window's matches that fit the box
+  // with fewer inliers (the box 20-30 px wide beyond about 1.1 m) still give
+  // where it is seen: a bearing and a rough range (DetectReport::far), never
+  // a pose to track from. The servo drives towards it (ACQUIRE) until the
+  // passes above find the box. far_min_inliers 0: no far fix.
+  int far_min_inliers = 6;
+  double far_reprojection_px = 3.0;     // in the image's px
+  double far_min_distance = 0.9;        // m: nearer, the passes above must find it
+  // No window gave a fix: the whole image upscaled by this, searched for the
+  // far fix alone (the box's keypoints at 1.2-1.7 m are too small for pass 1
+  // to vote for a window). <= 1: not searched.
+  double far_upscale = 2.0;
 };
 
 // What the last detect() did (for benchmarks and logs).
@@ -63,6 +75,12 @@ struct DetectReport {
   int matches = 0;            // ratio-test matches of the pass that answered (or of pass 1)
   int inliers = 0;
   std::string rejected;       // why the last candidate pose was refused ("" if none was)
+  // Nothing found (pass 0), the far fix if there was one: cMo of a window's
+  // few inliers, standing and spread over the model like a pose, farther than
+  // far_min_distance. Its direction from the camera is good to a few
+  // pixels; its range only to about a tenth (PnP on a 25 px box).
+  std::optional<vpHomogeneousMatrix> far;
+  int far_inliers = 0;
 };
 
 class KeypointInitialiser {
@@ -96,6 +114,8 @@ class KeypointInitialiser {
   // Keypoints and descriptors of img; with a window, carried back to the image's px.
   void features(const cv::Mat& img, std::vector<cv::KeyPoint>& kps, cv::Mat& desc);
   std::vector<cv::DMatch> match(const cv::Mat& desc) const;
+  // The far fix from the whole image upscaled by far_upscale (into report_).
+  void far_pass(const cv::Mat& J, const cv::Mat& K, const vpCameraParameters& cam);
   std::optional<Candidate> solve(const std::vector<cv::KeyPoint>& kps, const std::vector<cv::DMatch>& matches,
                                  const cv::Mat& K, double reprojection_px, int min_inliers);
 

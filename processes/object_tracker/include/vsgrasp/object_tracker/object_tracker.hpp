@@ -5,6 +5,7 @@
 // of features, and a pose that jumps more than the object can move between
 // two frames is not published as TRACKING. After a loss, an initialiser
 // (keypoints, see keypoint_initialiser.hpp) puts it back on the object.
+#include <Eigen/Core>
 #include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -40,6 +41,12 @@ struct ObjectTrackerParams {
   // tools/bench/object_bench.cpp --far-views). false: the first is taken.
   bool init_agreement = true;
   double agreement_m = 0.02, agreement_rad = 0.1;
+  // With a hand mask (set_hand_mask): below this fraction of the box's
+  // projection left outside the hand's silhouette, the frame is not tracked
+  // and is reported LOST "occluded by the hand"; the last pose is held (not
+  // reset) and the features are seeded again from it on the next frame the
+  // box is seen. Likewise when fewer than min_features remain outside the mask.
+  double min_visible_fraction = 0.3;
 };
 
 class ObjectTracker {
@@ -60,6 +67,10 @@ class ObjectTracker {
   // Manual initialisation (ViSP initClick) with the .init file, in an X11
   // window; throws std::runtime_error without a display or with a bad file.
   void init_click(const cv::Mat& gray, const std::string& init_file);
+  // The hand's silhouette in the next image processed (8-bit, the image's
+  // size, 255 on the hand; hand_silhouette.hpp), for that image only: no
+  // moving-edge site or KLT point is kept inside it. Empty: no mask.
+  void set_hand_mask(const cv::Mat& hand) { hand_ = hand; }
   tracked_pose_t process(const image_t& image);
   tracked_pose_t process(const cv::Mat& gray, int64_t source_utime);
   bool initialised() const { return initialised_; }
@@ -67,6 +78,7 @@ class ObjectTracker {
     initialised_ = false;
     last_.reset();
     candidate_.reset();
+    reseed_ = false;
   }
   const vpHomogeneousMatrix& pose() const { return cMo_; }
   // Time of the last (re)initialisation, ms.
@@ -74,6 +86,12 @@ class ObjectTracker {
   const char* features_name() const { return params_.features.c_str(); }
   // The undistorted image of the last frame (what the tracker saw).
   const vpImage<unsigned char>& last_image() const { return I_; }
+  // The last frame: a hand mask was used, and the fraction of the box's
+  // projection (at the pose before tracking) outside it (1 without a mask).
+  bool last_masked() const { return last_masked_; }
+  double last_visible_fraction() const { return visible_fraction_; }
+  // Frames reported occluded by the hand so far.
+  uint64_t occluded_frames() const { return occluded_frames_; }
 
  private:
   tracked_pose_t make(int64_t source_utime, int8_t status, const std::string& reason) const;
@@ -97,6 +115,14 @@ class ObjectTracker {
   std::optional<Last> candidate_;  // a first keypoint pose waiting for a second to agree
   double projection_error_ = 0, last_init_ms_ = 0;
   unsigned edge_ = 0, klt_ = 0;
+  // The hand mask: hand_ as given, mask_ what ViSP keeps a pointer to (true:
+  // features allowed), reseed_ after frames held under the hand.
+  cv::Mat hand_;
+  vpImage<bool> mask_;
+  bool last_masked_ = false, reseed_ = false;
+  double visible_fraction_ = 1.0;
+  uint64_t occluded_frames_ = 0;
+  Eigen::Vector3d bbox_min_ = Eigen::Vector3d::Zero(), bbox_max_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace vsgrasp::object

@@ -54,6 +54,17 @@ JointLimitAvoidanceResult joint_limit_avoidance(const Eigen::MatrixXd& J, const 
                                                 const Eigen::VectorXd& qmin, const Eigen::VectorXd& qmax,
                                                 const JointLimitAvoidanceOptions& o = {});
 
+// The rates of a task J qdot = v (ARM_PREPARE's resolved-rate moves) kept off
+// the limits: a joint heading towards a limit may close at most
+// gain * (distance - margin) per second (none within margin of it); each joint
+// that the bound clamps is held at its bound and the rest of v is solved again
+// on the other joints (least squares), until no free joint breaks its bound.
+// The projector of the secondary task above does not apply: with 5 joints and
+// a 6-row task there is no null space to move in.
+Eigen::VectorXd rates_off_limits(const Eigen::MatrixXd& J, const Eigen::VectorXd& v, const Eigen::VectorXd& qdot,
+                                 const Eigen::VectorXd& q, const Eigen::VectorXd& qmin, const Eigen::VectorXd& qmax,
+                                 double margin, double gain);
+
 // Smallest distance of q to its limits (rad), over all joints.
 double min_joint_limit_margin(const Eigen::VectorXd& q, const Eigen::VectorXd& qmin, const Eigen::VectorXd& qmax);
 // The critical bounds of the options, per joint.

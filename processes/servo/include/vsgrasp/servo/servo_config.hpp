@@ -8,6 +8,7 @@
 
 #include "vsgrasp/servo/adaptive_gain.hpp"
 #include "vsgrasp/servo/joint_limit_avoidance.hpp"
+#include "vsgrasp/servo/object_follow.hpp"
 #include "vsgrasp/servo/servo_mode.hpp"
 
 namespace vsgrasp::servo {
@@ -123,6 +124,20 @@ struct ServoConfig {
   // straight path at the pre-grasp height is the one Across takes, measured
   // instead of modelled. The open loop still goes to cartesian_tolerance.
   double handover_distance = 0.06;     // m
+  // ARM_PREPARE's moves keep every arm joint this far from its limits (rad,
+  // beyond the 2 deg of calibration error), closing at most
+  // prepare_limit_gain x (distance - margin) per second (rates_off_limits):
+  // the rise's via point pulled back to the torso bent the elbow (RElbowRoll)
+  // onto its limit, and stage 2 then stopped at once on joint-limit danger.
+  double prepare_limit_margin = 0.06;
+  double prepare_limit_gain = 3.0;     // 1/s
+  // m: a hand further than this below the rise's via point rises straight up
+  // before it moves across (it starts low when the base stops before the arm
+  // reached the carry posture).
+  double rise_first_tolerance = 0.02;
+  // rad: ARM_PREPARE first finishes the carry posture (joint moves) while some
+  // joint is further than this from it and the hand is below the via point.
+  double carry_tolerance = 0.1;
   double prepare_timeout = 20;     // s
 
   // Stage 2 (ARM_SERVO). The gain schedule (l0 at zero error, linf, l0') is
@@ -141,6 +156,34 @@ struct ServoConfig {
   // later poses, which the hand occludes and drags. The object is static
   // (the base has stopped); false follows the tracker throughout.
   bool latch_object = true;
+  // Follow mode (latch_object false): stage 2 servos to the object the
+  // tracker sees, followed in the torso frame (object_follow.hpp): a pose
+  // further from the followed one than follow_gate_translation +
+  // follow_max_speed x (time since the last accepted image), or
+  // follow_gate_rotation + follow_max_angular_speed x that time, contradicts
+  // it and holds the arm (HOLD) instead of moving it; follow_reanchor_images
+  // contradicting poses in a row that agree among themselves start the
+  // followed pose afresh (a box knocked faster than the bound). Accepted poses
+  // are low-pass filtered with follow_filter_time. The pre-grasp waypoints and
+  // the grasp pose follow it; when the followed object leaves the arm's reach
+  // (the IK of reach_tolerance, checked each time it has moved
+  // follow_reach_check_distance since the last check), BASE_APPROACH again, at
+  // most follow_max_reapproaches times in a grasp.
+  double follow_filter_time = 0.15;       // s (0: unfiltered)
+  double follow_gate_translation = 0.012; // m
+  double follow_gate_rotation = 0.15;     // rad
+  double follow_max_speed = 0.15;         // m/s (the simulator pushes at 0.10 m/s)
+  double follow_max_angular_speed = 2.0;  // rad/s (a push off the box's centre turns it)
+  int follow_reanchor_images = 5;
+  double follow_reach_check_distance = 0.005;  // m
+  int follow_max_reapproaches = 2;
+  // A re-approach first retreats, the base still: the hand up by this (m),
+  // then the arm to the carry posture (every joint within
+  // follow_retreat_carry_tolerance, rad), each move for at most
+  // follow_retreat_time (s); then stage 1 drives.
+  double follow_retreat_height = 0.08;
+  double follow_retreat_carry_tolerance = 0.1;
+  double follow_retreat_time = 3.0;
   JointLimitAvoidanceOptions avoidance;  // file keys avoidance_rho, _rho1, _lambda_tune, _e0, _min_projection
   double arm_max_speed = 0.8;      // rad/s per joint, direction kept (Pepper's arm: 7-9 rad/s; 0.4 held the elbow back in ARM_PREPARE)
   // m: pre-grasp reached, descend (a hand further off catches the top's
@@ -154,8 +197,18 @@ struct ServoConfig {
   double settle_time = 10.0;       // s in descent after which the looser bounds below are accepted
   double settle_translation = 0.004;  // m
   double settle_rotation = 0.07;      // rad (4 deg)
-  double stall_time = 2.0;            // s without progress in descent, resting on the object: grasp
+  double stall_time = 2.0;            // s without progress in the open loop's descent, resting on the object: grasp (PBVS: contact_time)
   double stall_translation = 0.012;   // m: ... if the hand is this close (and above the target)
+  // PBVS: contact_time without progress in the descent, above the target and
+  // within stall_translation: the palm rests on the object's top (the
+  // trackers place the target a few mm low: the simulator's truth puts the
+  // hand 0.2 mm from the grasp height while the servo measures 2-3 mm). The
+  // height is then left to the contact (no pushing down, which dragged the
+  // hand 3-4 mm sideways and tilted it in 2 s) while the law aligns the hand
+  // across the approach axis and in tilt: GRASP once that is within the arm
+  // tolerances, or after contact_settle_time.
+  double contact_time = 0.4;          // s
+  double contact_settle_time = 1.5;   // s
   double joint_danger_margin = 0.005; // rad from a limit: safe stop
   double arm_timeout = 60;          // s
 
@@ -179,6 +232,7 @@ struct ServoConfig {
   ServoMode mode = ServoMode::Pbvs;  // file: "pbvs" | "open-loop"
 
   void validate() const;  // throws std::invalid_argument
+  ObjectFollowOptions follow_options() const;  // the follow_* settings
 };
 
 // Defaults overridden by the file's keys; throws vsgrasp::ConfigError.

@@ -6,6 +6,7 @@
 // the last good input.
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <visp3/core/vpHomogeneousMatrix.h>
 
@@ -22,6 +23,10 @@ struct PoseInput {
   int64_t source_utime = 0;
   vpHomogeneousMatrix M;  // cMo or cMh; identity unless TRACKING
   std::string reason;
+  // INITIALISING with the object tracker's far fix (detector "far-keypoints",
+  // object_tracker/far_fix.hpp): a coarse cMo that says where the box is seen,
+  // for ACQUIRE to drive towards; never a pose to servo on.
+  std::optional<vpHomogeneousMatrix> far;
   bool tracking() const { return received && status == tracked_pose_t::STATUS_TRACKING; }
 };
 

@@ -23,6 +23,7 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 
 #include "vsgrasp/servo/servo_inputs.hpp"
+#include "vsgrasp/servo/object_follow.hpp"
 #include "vsgrasp/servo/servo_mode.hpp"
 #include "vsgrasp/servo/stage_phase.hpp"
 #include "vsgrasp/servo_status_t.hpp"
@@ -51,6 +52,28 @@ struct GraspPlan {
   vpHomogeneousMatrix tMh_up;        // torso frame: the rise via point
   vpHomogeneousMatrix tMh_pre;       // the pre-grasp pose (approach_height above the grasp)
   vpHomogeneousMatrix tMh_grasp;     // the grasp pose
+  // Follow mode (latch_object false): the object followed from the plan's
+  // look on (stages/follow.cpp); the waypoints and the grasp pose above move with it.
+  ObjectFollow follow;
+  vpHomogeneousMatrix tMo_reach_checked;  // the followed pose at the last reach check
+};
+
+// Follow mode's counts over one grasp (in the HOLD reasons of SERVO_STATUS).
+struct FollowCounts {
+  uint64_t contradicted = 0;       // object poses that contradicted the followed one (not used)
+  uint64_t held_cycles = 0;        // cycles in HOLD on a contradicted pose
+  uint64_t reanchors = 0;          // the followed pose started afresh (the box knocked)
+  uint64_t reapproaches = 0;       // back to BASE_APPROACH: the box out of the arm's reach
+  uint64_t bad_pose_commands = 0;  // cycles that moved the robot on a LOST, stale or contradicted object pose (0)
+};
+
+// A re-approach's retreat (stages/follow.hpp), in BASE_APPROACH before the
+// base moves: the hand straight up from where it was over the box, then the
+// arm to the carry posture.
+struct FollowRetreat {
+  bool up = false;              // the hand is up
+  vpHomogeneousMatrix tMh_up;   // torso frame: where the hand rises to
+  int64_t since = 0;            // us: when the current move began
 };
 
 // One grasp (from START to the next START).
@@ -60,6 +83,8 @@ struct GraspRun {
   // Open loop: the object in the odometry frame w, from the one look.
   std::optional<vpHomogeneousMatrix> wMo_look;
   std::optional<GraspPlan> plan;
+  FollowCounts follow;
+  std::optional<FollowRetreat> retreat;  // a re-approach's retreat still to do
 };
 
 // Per-stage scratch.
@@ -77,6 +102,14 @@ struct AcquireScratch {
   // a search turn after search_scans_before_base scans without it.
   std::optional<double> turn_to;
   bool turn_to_object = false;
+  // The far approach (acquire.cpp): the object tracker's far fixes (x, y of
+  // the box in the odometry frame), the base driven towards two that agree
+  // until near enough for the model-based initialiser.
+  std::optional<Eigen::Vector2d> far_goal;
+  int far_agreeing = 0;                 // consecutive far fixes within far_agreement of far_goal
+  int64_t far_utime = 0;                // source utime of the last far fix
+  int64_t far_arrived_utime = 0;        // when the base stopped near far_goal (0: not yet)
+  std::vector<Eigen::Vector2d> far_abandoned;  // goals reached without TRACKING: their fixes are ignored
 };
 struct BaseApproachScratch {
   Phase phase = Phase::Measure;           // Measure (PBVS), or LookOnce then OnOdometry (open loop)
@@ -96,6 +129,7 @@ struct ArmServoScratch {
   int64_t descent_since = 0;       // us (0: not descending)
   double best_error = INFINITY;    // nearest the hand came to its target in the descent (m)
   int64_t progress_utime = 0;      // when it last came nearer
+  int64_t contact_since = 0;       // us: resting on the object's top since (0: not yet)
 };
 struct LiftScratch {
   double z0 = 0;             // torso-frame height of the hand when the lift began (m)

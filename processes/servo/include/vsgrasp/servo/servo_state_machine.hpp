@@ -83,6 +83,8 @@ class ServoStateMachine {
   void transition(State to, const std::string& reason, int64_t now, bool resume = false);
   void fail(const std::string& reason, int64_t now, State to = servo_status_t::STATE_FAILED);
   void guard(int64_t now);             // HOLD and the time-outs, before the state's body
+  void follow(int64_t now);            // follow mode's object, before the guard (stages/follow.hpp)
+  void count_follow(const ServoCommands& c, int64_t now);  // the cycle's follow counts (GraspRun::follow)
   void run_stage(int64_t now, ServoCommands& c);  // the state's body
 
   std::shared_ptr<const RobotModel> model_;

@@ -40,7 +40,7 @@ class SceneRenderer {
                 const HandPlateLayout& plate, const CameraSpec& camera, int samples = 4);
   ~SceneRenderer();
 
-  void set_plate_kind(const std::string& kind);  // "roundel" or "qr"
+  void set_plate_kind(const std::string& kind);  // "roundel", "qr", "blank" or "none" (no plate drawn)
   const CameraSpec& camera() const { return camera_; }
   std::string gl_name() const { return gl_->gl_renderer_name(); }
 
@@ -50,9 +50,14 @@ class SceneRenderer {
   // Same, from an arbitrary camera pose (for tests, benchmarks, reference views).
   cv::Mat render_pinhole(const SimWorld& world, const Eigen::Isometry3d& world_M_camera);
   cv::Mat render(const SimWorld& world, const Eigen::Isometry3d& world_M_camera, const ImageEffects& effects, cv::RNG& rng);
+  // The camera image as one channel (CV_8UC1, what a GRAY camera publishes):
+  // the luma of the render, converted at read-back, then lens and sensor on
+  // one channel (the noise scaled to the luma's, camera_effects.hpp).
+  cv::Mat render_gray(const SimWorld& world, const ImageEffects& effects, cv::RNG& rng);
 
  private:
   std::vector<DrawItem> scene(const SimWorld& world, const Eigen::Isometry3d& world_M_camera) const;
+  void set_view(const SimWorld& world, const Eigen::Isometry3d& world_M_camera);  // camera, light, shadows
   std::shared_ptr<const RobotModel> model_;
   CameraSpec camera_;
   LensDistortion lens_;
@@ -70,6 +75,7 @@ class SceneRenderer {
     bool plate = false;
   };
   std::vector<Visual> robot_visuals_;
+  bool draw_plate_ = true;  // false: hand_plate none, the hand without markers
 };
 
 }  // namespace vsgrasp::sim

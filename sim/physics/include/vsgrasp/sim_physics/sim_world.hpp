@@ -25,6 +25,9 @@ class BulletRobot;
 struct WorldOptions {
   double dt = 1.0 / 240.0;   // physics step (s)
   int solver_iterations = 50;
+  // Bullet's early exit: a step's solver stops before solver_iterations once
+  // the squared impulse change of an iteration is at most this (0: never).
+  double solver_residual = 0.0;
 };
 
 struct Contact {

@@ -46,6 +46,12 @@ class SensorNoise {
   cv::Mat positive_, negative_;  // |noise| split by sign, twice the image height
 };
 
+// Applies them to a BGR (CV_8UC3) or gray (CV_8UC1) image. Noise of sigma
+// on each of B, G, R is noise of kGrayNoiseFactor * sigma on their luma
+// (0.299 R + 0.587 G + 0.114 B, independent channels): a gray image gets
+// that, so that rendering gray and converting a BGR render give the same
+// image statistics.
 void apply_effects(cv::Mat& image, const ImageEffects& fx, SensorNoise& noise, cv::RNG& rng);
+constexpr double kGrayNoiseFactor = 0.66856;  // sqrt(0.299^2 + 0.587^2 + 0.114^2)
 
 }  // namespace vsgrasp::sim

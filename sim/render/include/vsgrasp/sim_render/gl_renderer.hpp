@@ -6,6 +6,7 @@
 // pinhole model puts it (OpenCV pixel convention: centre of the top-left
 // pixel at (0, 0)).
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <stdexcept>
@@ -77,11 +78,21 @@ class GlRenderer {
 
   // Draws the items and returns the image, CV_8UC3 BGR, top row first.
   cv::Mat render(const std::vector<DrawItem>& items);
+  // The same render as one channel, CV_8UC1: the luma of the BGR image
+  // (cv::COLOR_RGBA2GRAY weights, those of BGR2GRAY), converted straight from the read-back
+  // buffer (no BGR image in between).
+  cv::Mat render_gray(const std::vector<DrawItem>& items);
+  // Shadow-map passes drawn and skipped (the light and every caster where
+  // they were for the map in use: the same map).
+  uint64_t shadow_passes() const { return shadow_passes_; }
+  uint64_t shadow_passes_reused() const { return shadow_reused_; }
 
  private:
-  cv::Mat render_shadowed(const std::vector<DrawItem>& items);
+  void draw(const std::vector<DrawItem>& items);
+  void draw_shadowed(const std::vector<DrawItem>& items);
   void render_shadow_map(const std::vector<DrawItem>& items, const Eigen::Matrix4f& light_view_proj);
-  cv::Mat read_back();
+  cv::Mat read_back(int channels);
+  uint64_t shadow_passes_ = 0, shadow_reused_ = 0;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   int width_, height_;

@@ -51,6 +51,11 @@ struct JobNetwork {
   // campaign (empty: the servo's default servo.yaml). Table 1's sweep gives
   // the paper's slow gains a longer ARM_SERVO time-out this way.
   std::string servo_config;
+  // vsgrasp-object-tracker --hand-mask on|off ("": the tracker's default).
+  std::string hand_mask;
+  // The scenario's hand plate (--hand-plate): "none" also starts the hand
+  // tracker with --detector mbt (the hand's edges, no markers); "": the scenario's.
+  std::string hand_plate;
 };
 
 // vsgrasp-sim --lockstep (or --realtime), both trackers and the servo on

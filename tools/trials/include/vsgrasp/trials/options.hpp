@@ -64,6 +64,10 @@ struct TrialsOptions {
   double lockstep_timeout = 0;
   // --servo-config: JobNetwork::servo_config (checked to be a readable file).
   std::string servo_config;
+  // --hand-mask on|off: JobNetwork::hand_mask ("" leaves the object tracker's default).
+  std::string hand_mask;
+  // --hand-plate roundel|qr|none: JobNetwork::hand_plate ("": the scenario's).
+  std::string hand_plate;
   // --disturb: the disturbances every reset asks the simulator to draw with
   // the trial's seed (parse_disturb; sim/README.md, "Disturbances").
   std::string disturb;

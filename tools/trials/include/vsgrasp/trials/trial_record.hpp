@@ -83,7 +83,23 @@ struct TrialRecord {
   std::vector<std::pair<std::string, int64_t>> stale_by_state;
   std::vector<CycleSample> cycles;
   TrialDisturbances disturbances;
+  // The object tracker during ARM_SERVO (the hand over the box), against the
+  // simulator's truth: OBJECT_POSE's cMo of each TRACKING image against
+  // SIM_TRUTH's wMc^-1 wMo nearest that image's capture (within 50 ms),
+  // translation error in m; and the OBJECT_POSEs of ARM_SERVO not TRACKING.
+  std::vector<double> object_errors;
+  int object_not_tracking = 0;
+  // Commands computed from a LOST object pose: SERVO_STATUS cycles of
+  // BASE_APPROACH (stage 1) and of ARM_SERVO (stage 2) with a non-zero
+  // command while the OBJECT_POSE of their image (source_utime) was not
+  // TRACKING. Stage 1 must have none; stage 2 none in follow mode (the
+  // latched mode does not use the live pose there). And the HOLD cycles on an
+  // object pose that contradicted the servo's followed one (its HOLD reason).
+  int lost_pose_commands_base = 0, lost_pose_commands_arm = 0;
+  int contradicted_holds = 0;
 };
+// Median and 95th percentile (nearest rank) of finite values; NaN when none.
+double percentile_of(std::vector<double> v, double q);
 
 // The servo states whose commands are computed from the trackers' poses of
 // the cycle: the two PBVS stages.

@@ -15,10 +15,13 @@
 //    `timeout` sim seconds (SIM_STATUS.utime) after START, and a status of
 //    another servo run (boot_utime changed: "servo restarted during STATE").
 #include <cstdint>
+#include <deque>
 #include <string>
 
 #include "vsgrasp/servo_status_t.hpp"
 #include "vsgrasp/sim_status_t.hpp"
+#include "vsgrasp/sim_truth_t.hpp"
+#include "vsgrasp/tracked_pose_t.hpp"
 #include "vsgrasp/trials/trial_record.hpp"
 
 namespace vsgrasp::trials {
@@ -40,6 +43,10 @@ class TrialRecorder {
   void set_sim_baseline(const sim_status_t& m);
   void on_servo_status(const servo_status_t& m);
   void on_sim_status(const sim_status_t& m);
+  // The object error during ARM_SERVO (TrialRecord::object_errors): the
+  // truths kept a few frames back, each OBJECT_POSE of ARM_SERVO compared.
+  void on_sim_truth(const sim_truth_t& m);
+  void on_object_pose(const tracked_pose_t& m);
   // Ends the trial because the harness failed (a process died, silence...).
   void abort(const std::string& cause);
   // The wall seconds the reset before START took (TrialRecord::reset_wall_seconds).
@@ -72,6 +79,8 @@ class TrialRecorder {
   int64_t base_stale_ = 0, base_late_ = 0, base_watchdog_ = 0;
   double rtf_sum_ = 0;
   int rtf_n_ = 0;
+  std::deque<sim_truth_t> truths_;
+  std::deque<std::pair<int64_t, int8_t>> object_status_;  // (source_utime, status) of the last OBJECT_POSEs
 };
 
 }  // namespace vsgrasp::trials

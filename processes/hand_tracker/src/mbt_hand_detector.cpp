@@ -1,0 +1,319 @@
+#include "vsgrasp/hand_tracker/mbt_hand_detector.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <Eigen/Geometry>
+#include <iostream>
+#include <sstream>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <visp3/core/vpImageConvert.h>
+#include <visp3/mbt/vpMbGenericTracker.h>
+
+#include "vsgrasp/base/clock.hpp"
+#include "vsgrasp/vision/camera_model.hpp"
+#include "vsgrasp/vision/image_convert.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
+
+namespace vsgrasp::hand {
+
+namespace {
+void readable(const std::string& path, const char* what) {
+  if (path.empty()) throw MbtHandError(std::string("no ") + what + " file given");
+  std::ifstream f(path);
+  if (!f) throw MbtHandError(path + ": cannot read the " + what);
+}
+// The .cao's highest face turned up (+z): the back of the hand.
+std::vector<std::array<double, 3>> back_face_of(const std::string& cao) {
+  std::ifstream f(cao);
+  std::vector<std::string> tokens;
+  for (std::string line; std::getline(f, line);) {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream ls(line);
+    for (std::string t; ls >> t;) tokens.push_back(t);
+  }
+  std::size_t i = 0;
+  auto next = [&]() -> double {
+    if (i >= tokens.size()) throw MbtHandError(cao + ": the model ends early");
+    return std::stod(tokens[i++]);
+  };
+  if (i < tokens.size() && tokens[i] == "V1") ++i;
+  std::vector<std::array<double, 3>> pts(static_cast<std::size_t>(next()));
+  for (auto& p : pts) p = {next(), next(), next()};
+  const int lines = static_cast<int>(next());
+  for (int k = 0; k < 2 * lines; ++k) next();
+  const int line_faces = static_cast<int>(next());
+  for (int k = 0; k < line_faces; ++k) {
+    const int n = static_cast<int>(next());
+    for (int j = 0; j < n; ++j) next();
+  }
+  const int faces = static_cast<int>(next());
+  std::vector<std::array<double, 3>> best;
+  double best_z = -1e9;
+  for (int k = 0; k < faces; ++k) {
+    const int n = static_cast<int>(next());
+    std::vector<std::array<double, 3>> f3;
+    for (int j = 0; j < n; ++j) {
+      const auto idx = static_cast<std::size_t>(next());
+      if (idx >= pts.size()) throw MbtHandError(cao + ": a face names point " + std::to_string(idx));
+      f3.push_back(pts[idx]);
+    }
+    if (n < 3) continue;
+    const Eigen::Vector3d p0(f3[0][0], f3[0][1], f3[0][2]), p1(f3[1][0], f3[1][1], f3[1][2]), p2(f3[2][0], f3[2][1], f3[2][2]);
+    const Eigen::Vector3d nrm = (p1 - p0).cross(p2 - p1).normalized();
+    double z = 0;
+    for (const auto& p : f3) z += p[2] / n;
+    if (nrm.z() > 0.9 && z > best_z) {
+      best_z = z;
+      best = f3;
+    }
+  }
+  if (best.empty()) throw MbtHandError(cao + ": no face turned to +z (the back of the hand)");
+  return best;
+}
+
+std::string fixed(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+}  // namespace
+
+MbtHandDetector::MbtHandDetector(const MbtHandParams& params) : params_(params) {
+  int type = 0;
+  if (params_.features == "edge") type = vpMbGenericTracker::EDGE_TRACKER;
+  else if (params_.features == "edge+klt") type = vpMbGenericTracker::EDGE_TRACKER | vpMbGenericTracker::KLT_TRACKER;
+  else throw MbtHandError("features must be edge or edge+klt, got '" + params_.features + "'");
+  readable(params_.model, "hand model (.cao)");
+  readable(params_.config, "hand tracker settings (.xml)");
+  tracker_ = std::make_unique<vpMbGenericTracker>(1, type);
+  try {
+    // ViSP 3.5 prints the model's contents on std::cout even when not
+    // verbose; stdout belongs to the caller (the offline CSV, the bench's JSON).
+    struct QuietCout {
+      std::streambuf* saved = std::cout.rdbuf(nullptr);
+      ~QuietCout() { std::cout.rdbuf(saved); }
+    } quiet;
+    tracker_->loadConfigFile(params_.config, false);
+    tracker_->loadModel(params_.model, false);
+  } catch (const vpException& e) {
+    throw MbtHandError(params_.config + " / " + params_.model + ": ViSP refused them: " + e.getStringMessage());
+  }
+  back_ = back_face_of(params_.model);
+  tracker_->setDisplayFeatures(false);
+  tracker_->setProjectionErrorComputation(true);
+  tracker_->setScanLineVisibilityTest(params_.scanline_visibility);
+  vpMe me = tracker_->getMovingEdge();
+  me_range_ = static_cast<int>(me.getRange());
+}
+
+MbtHandDetector::~MbtHandDetector() = default;
+
+void MbtHandDetector::set_camera(const camera_info_t& info) {
+  cv::Mat K, D;
+  to_cv(info, K, D);  // validates
+  info_ = info;
+  cam_ = to_vp_camera(info);
+  tracker_->setCameraParameters(cam_);
+  map1_.release();
+  map2_.release();
+  bool distorted = false;
+  for (double d : info.distortion) distorted = distorted || d != 0;
+  if (distorted) cv::initUndistortRectifyMap(K, D, cv::Mat(), K, cv::Size(info.width, info.height), CV_16SC2, map1_, map2_);
+  have_camera_ = true;
+  reset();
+}
+
+void MbtHandDetector::undistort(const cv::Mat& gray) {
+  cv::Mat u;
+  if (!map1_.empty()) cv::remap(gray, u, map1_, map2_, cv::INTER_LINEAR);
+  else u = gray;
+  vpImageConvert::convert(u, I_);
+}
+
+void MbtHandDetector::reset() { last_.reset(); }
+
+std::string MbtHandDetector::back_of_hand_check() const {
+  std::vector<cv::Point2f> poly;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> c3;
+  for (const auto& p : back_) {
+    const vpColVector h(std::vector<double>{p[0], p[1], p[2], 1.0});
+    const vpColVector q = cMh_ * h;
+    c3.emplace_back(q[0], q[1], q[2]);
+    centre += c3.back() / static_cast<double>(back_.size());
+  }
+  const Eigen::Vector3d n = (c3[1] - c3[0]).cross(c3[2] - c3[1]);
+  if (!(n.dot(centre) < 0)) return "the back of the hand is turned away from the camera";
+  for (const auto& q : c3) {
+    if (!(q.z() > 0.01)) return "the back of the hand is behind the camera";
+    poly.emplace_back(static_cast<float>(cam_.get_u0() + cam_.get_px() * q.x() / q.z()),
+                      static_cast<float>(cam_.get_v0() + cam_.get_py() * q.y() / q.z()));
+  }
+  cv::Point2f mid(0, 0);
+  for (const auto& p : poly) mid += p * (1.0f / static_cast<float>(poly.size()));
+  std::vector<cv::Point> inner, outer;
+  for (const auto& p : poly) {
+    inner.emplace_back(mid + 0.6f * (p - mid));
+    outer.emplace_back(p);
+  }
+  if (cv::contourArea(inner) < 30) return "the back of the hand is seen too small or edge-on";
+  const cv::Mat img(static_cast<int>(I_.getHeight()), static_cast<int>(I_.getWidth()), CV_8UC1,
+                    const_cast<unsigned char*>(I_.bitmap));
+  cv::Mat in_mask = cv::Mat::zeros(img.size(), CV_8UC1), face = cv::Mat::zeros(img.size(), CV_8UC1), band;
+  cv::fillConvexPoly(in_mask, inner, cv::Scalar(255));
+  cv::fillConvexPoly(face, outer, cv::Scalar(255));
+  cv::dilate(face, band, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(13, 13)));
+  band.setTo(0, face);
+  if (cv::countNonZero(in_mask) < 30 || cv::countNonZero(band) < 30) return "the back of the hand is out of the image";
+  cv::Scalar mean_in, sd_in;
+  cv::meanStdDev(img, mean_in, sd_in, in_mask);
+  const double mean_band = cv::mean(img, band)[0];
+  if (sd_in[0] > params_.max_back_stddev)
+    return "the back of the hand is not plain (grey levels vary by " + fixed(sd_in[0], 0) + ", at most " +
+           fixed(params_.max_back_stddev, 0) + ")";
+  if (std::abs(mean_in[0] - mean_band) < params_.min_back_contrast)
+    return "the back of the hand does not stand out (" + fixed(std::abs(mean_in[0] - mean_band), 0) + " grey levels from around it, at least " +
+           fixed(params_.min_back_contrast, 0) + ")";
+  return "";
+}
+
+tracked_pose_t MbtHandDetector::make(int64_t source_utime, int8_t status, const std::string& reason) const {
+  tracked_pose_t m;
+  m.utime = 0;
+  m.source_utime = source_utime;
+  m.status = status;
+  m.reason = reason;
+  m.parent_frame = "c";
+  m.child_frame = "h";
+  m.pose = status == tracked_pose_t::STATUS_TRACKING ? to_pose(cMh_) : identity_pose();
+  m.reprojection_error = projection_error_;  // deg: ViSP's projection error
+  m.nfeatures_edge = static_cast<int32_t>(edge_);
+  m.nfeatures_klt = static_cast<int32_t>(klt_);
+  m.nfeatures = m.nfeatures_edge + m.nfeatures_klt;
+  m.processing_us = 0;
+  m.detector = "mbt";
+  m.nmarkers = 0;
+  return m;
+}
+
+tracked_pose_t MbtHandDetector::process(const image_t& image) {
+  edge_ = klt_ = 0;
+  projection_error_ = 0;
+  iterations_ = 0;
+  if (!have_camera_) return make(image.utime, tracked_pose_t::STATUS_LOST, "no camera calibration yet (CAMERA_BOTTOM_INFO)");
+  cv::Mat gray;
+  try {
+    validate_image(image, info_.width, info_.height);
+    gray = to_gray_mat(image);
+  } catch (const ImageError& e) {
+    return make(image.utime, tracked_pose_t::STATUS_LOST, std::string("bad image: ") + e.what());
+  }
+  return process(gray, image.utime);
+}
+
+tracked_pose_t MbtHandDetector::process(const cv::Mat& gray, int64_t utime) {
+  const int64_t t0 = wall_utime();
+  edge_ = klt_ = 0;
+  projection_error_ = 0;
+  iterations_ = 0;
+  auto done = [&](tracked_pose_t m) {
+    m.processing_us = wall_utime() - t0;
+    return m;
+  };
+  if (!have_camera_) return done(make(utime, tracked_pose_t::STATUS_LOST, "no camera calibration"));
+  if (gray.empty() || gray.type() != CV_8UC1 || gray.cols != info_.width || gray.rows != info_.height)
+    return done(make(utime, tracked_pose_t::STATUS_LOST,
+                     "image is not " + std::to_string(info_.width) + "x" + std::to_string(info_.height) + " 8-bit grey"));
+  const std::optional<HandPrediction> pred = prediction_;
+  prediction_.reset();  // one frame's
+  const bool recover = !last_;
+  if (recover && !pred) return done(make(utime, tracked_pose_t::STATUS_LOST, "no joint state (ROBOT_STATE) to predict the hand from"));
+  undistort(gray);
+
+  vpHomogeneousMatrix start;
+  if (recover) {
+    start = pred->cMh();
+  } else if (pred && last_->prediction) {
+    const HandPrediction& a = *last_->prediction;
+    start = pred->tMc.inverse() * a.tMc * last_->cMh * a.tMh.inverse() * pred->tMh;
+  } else {
+    start = last_->cMh;
+  }
+  const bool finite_start = std::isfinite(start[0][3]) && std::isfinite(start[1][3]) && std::isfinite(start[2][3]);
+  if (!finite_start || !(start[2][3] > 0)) {
+    reset();
+    return done(make(utime, tracked_pose_t::STATUS_LOST, "the predicted hand is not in front of the camera"));
+  }
+  vpMe me = tracker_->getMovingEdge();
+  // ViSP prints its degenerate cases ("the image of the straight line is a
+  // point") on std::cout: stdout belongs to the caller.
+  struct QuietCout {
+    std::streambuf* saved = std::cout.rdbuf(nullptr);
+    ~QuietCout() { std::cout.rdbuf(saved); }
+  } quiet;
+  try {
+    if (recover) {
+      // A wider search from the prediction, the same image again until the pose settles.
+      me.setRange(static_cast<unsigned>(std::max(me_range_, params_.init_range_px)));
+      tracker_->setMovingEdge(me);
+      tracker_->initFromPose(I_, start);
+      vpHomogeneousMatrix before = start;
+      for (int i = 0; i < params_.init_iterations; ++i) {
+        tracker_->track(I_);
+        ++iterations_;
+        tracker_->getPose(cMh_);
+        const double moved = translation_distance(before, cMh_);
+        before = cMh_;
+        if (moved < params_.init_converged_m) break;
+        tracker_->setPose(I_, cMh_);
+      }
+      me.setRange(static_cast<unsigned>(me_range_));
+      tracker_->setMovingEdge(me);
+      // One pass at the tracking range, from the settled pose.
+      tracker_->setPose(I_, cMh_);
+      tracker_->track(I_);
+      ++iterations_;
+    } else {
+      tracker_->setPose(I_, start);
+      tracker_->track(I_);
+      ++iterations_;
+    }
+    tracker_->getPose(cMh_);
+  } catch (const vpException& e) {
+    me.setRange(static_cast<unsigned>(me_range_));
+    tracker_->setMovingEdge(me);
+    reset();
+    return done(make(utime, tracked_pose_t::STATUS_LOST, std::string("tracking failed: ") + e.getStringMessage()));
+  }
+  edge_ = tracker_->getNbFeaturesEdge();
+  klt_ = params_.features == "edge+klt" ? tracker_->getNbFeaturesKlt() : 0;
+  projection_error_ = tracker_->getProjectionError();
+  const int features = static_cast<int>(edge_ + klt_);
+  const double max_pe = recover ? params_.max_init_projection_error_deg : params_.max_projection_error_deg;
+  std::string why;
+  if (!std::isfinite(cMh_[0][3]) || !std::isfinite(cMh_[1][3]) || !(cMh_[2][3] > 0))
+    why = "pose is not in front of the camera";
+  else if (features < params_.min_features)
+    why = std::to_string(features) + " edge and KLT features, fewer than " + std::to_string(params_.min_features);
+  else if (projection_error_ > max_pe)
+    why = "projection error " + fixed(projection_error_, 1) + " deg above " + fixed(max_pe, 1) + (recover ? " (from the prediction)" : "");
+  else if (const std::string b = back_of_hand_check(); !b.empty())
+    why = b;
+  else if (pred) {
+    const vpHomogeneousMatrix p = pred->cMh();
+    const double dt = translation_distance(p, cMh_), dr = rotation_distance(p, cMh_);
+    if (dt > params_.max_prediction_error_m || dr > params_.max_prediction_error_deg * M_PI / 180)
+      why = "pose " + fixed(dt * 1000, 0) + " mm, " + fixed(dr * 180 / M_PI, 1) + " deg from the joints' prediction (at most " +
+            fixed(params_.max_prediction_error_m * 1000, 0) + " mm, " + fixed(params_.max_prediction_error_deg, 0) + " deg)";
+  }
+  if (!why.empty()) {
+    reset();
+    return done(make(utime, tracked_pose_t::STATUS_LOST, why));
+  }
+  last_ = Last{cMh_, pred};
+  return done(make(utime, tracked_pose_t::STATUS_TRACKING, ""));
+}
+
+}  // namespace vsgrasp::hand

@@ -1,0 +1,40 @@
+#pragma once
+// Follow mode's cycle (latch_object false, PBVS), run by the machine before
+// the guard from ARM_PREPARE's Rise to the end of ARM_SERVO, HOLD included:
+// the object tracker's new pose goes to the plan's ObjectFollow
+// (object_follow.hpp), carried into the torso frame with the head angles of
+// its image's capture; the pre-grasp waypoints and the grasp pose move with
+// the followed object; when it leaves the arm's reach, BASE_APPROACH again.
+#include <optional>
+#include <string>
+
+#include "stages/stage.hpp"
+
+namespace vsgrasp::servo::stages {
+
+// Whether the follow cycle runs in `state` (the held state in HOLD) at `phase`.
+bool follows_object(const ServoConfig& config, State state, Phase phase);
+
+// One follow cycle: anchors plan.follow at the plan's look if it is not yet,
+// gives it the object pose of a new image (TRACKING and fresh), counts the
+// contradictions and re-anchors, and checks the reach each time the followed
+// object has moved follow_reach_check_distance. A transition when it is out
+// of reach: BASE_APPROACH (the re-approach), or FAILED after
+// follow_max_reapproaches of them.
+std::optional<Transition> follow_object(const StageContext& c, GraspPlan& plan, FollowCounts& counts);
+
+// The contradiction that holds `state` (the held state in HOLD): "" unless
+// follow mode, ARM_SERVO, and the latest object pose contradicted the followed one.
+std::string follow_contradiction(const ServoState& s, const ServoConfig& config, State state);
+
+// BASE_APPROACH's cycles after a re-approach, the base still: the hand up by
+// follow_retreat_height (cartesian moves), then the arm to q_carry (joint
+// moves, to follow_retreat_carry_tolerance), each for at most
+// follow_retreat_time; true when both are done.
+bool retreat(const StageContext& c, FollowRetreat& r, const Eigen::VectorXd& q_carry, Motion* m);
+
+// The IK position error (m) of the nominal gripper at tMh (torso frame): the
+// taught arm posture as the seed, the taught yaw first held, then nearly free.
+double reach_error(const StageContext& c, const vpHomogeneousMatrix& tMh);
+
+}  // namespace vsgrasp::servo::stages

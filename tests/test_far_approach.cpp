@@ -1,0 +1,166 @@
+// ACQUIRE's far approach on the kinematic world: an object tracker that finds
+// a pose only within 1.15 m of the camera (the model-based initialiser's
+// reach on a 25 px box) and beyond it only a far fix (INITIALISING, a coarse
+// cMo whose range is 12 % off). From 1.5-1.7 m the base drives towards the
+// fixes until the pose is found, then BASE_APPROACH; a far fix where no box
+// is (a distractor) is driven to, abandoned after the dwell, never TRACKING;
+// and the far fix is read only from INITIALISING far-keypoints messages.
+#include <gtest/gtest.h>
+
+#include "servo_world.hpp"
+
+using namespace vsgrasp;
+using namespace vsgrasp::servo;
+using S = servo_status_t;
+
+namespace {
+
+constexpr double kPoseReach = 1.15;  // m, camera to box
+
+struct FarRun {
+  test::ServoWorld world;
+  GraspOffset offset;
+  std::unique_ptr<ServoStateMachine> sm;
+  int64_t start_utime = 0;
+  std::optional<vpHomogeneousMatrix> wMfake;  // a far fix where no box is
+  double range_scale = 1.12;                  // the far fix's range error
+  double nearest_base_to_fake = 1e9, nearest_camera_to_box_tracked = 1e9, farthest_tracked = 0;
+  std::vector<std::string> transitions;
+
+  FarRun(double x, double y, double yaw) {
+    offset = test::taught_offset_in(world);
+    test::ServoWorld fresh;
+    fresh.wMo = world.wMo;
+    fresh.base << x, y, yaw;
+    world = fresh;
+    sm = std::make_unique<ServoStateMachine>(test::pepper_model(), ServoConfig{}, offset);
+    servo_control_t c{};
+    c.command = servo_control_t::COMMAND_START;
+    EXPECT_EQ(sm->on_control(c, world.utime), "");
+    start_utime = world.utime;
+  }
+  double t() const { return (world.utime - start_utime) * 1e-6; }
+  // The observer: TRACKING within reach, else a far fix (the box, or the fake, in view).
+  tracked_pose_t object_pose() {
+    const vpHomogeneousMatrix cMo = world.cMo();
+    const double d = cMo.getTranslationVector().frobeniusNorm();
+    if (!wMfake && test::ServoWorld::in_image(cMo) && d <= kPoseReach) {
+      farthest_tracked = std::max(farthest_tracked, d);
+      return world.pose_msg(cMo, "o", true);
+    }
+    tracked_pose_t m = world.pose_msg(cMo, "o", false);
+    m.status = tracked_pose_t::STATUS_INITIALISING;
+    m.reason = "looking for the object";
+    const vpHomogeneousMatrix cMx = wMfake ? world.wMc().inverse() * *wMfake : cMo;
+    if (test::ServoWorld::in_image(cMx) && cMx.getTranslationVector().frobeniusNorm() > 0.9) {
+      vpHomogeneousMatrix coarse = cMx;
+      for (unsigned i = 0; i < 3; ++i) coarse[i][3] *= range_scale;
+      m.pose = to_pose(coarse);
+      m.detector = "far-keypoints";
+      m.reason = "far fix";
+    }
+    return m;
+  }
+  void cycle() {
+    sm->on_robot_state(world.state(), world.utime);
+    sm->on_object_pose(object_pose(), world.utime);
+    sm->on_hand_pose(world.hand_pose(), world.utime);
+    ServoCycle cy = sm->step(world.utime, world.utime);
+    if (cy.transitioned) transitions.push_back(std::to_string(t()) + " s " + cy.status.state_name + ": " + cy.status.transition_reason);
+    world.apply(cy.commands);
+    if (wMfake)
+      nearest_base_to_fake = std::min(nearest_base_to_fake, std::hypot((*wMfake)[0][3] - world.base[0], (*wMfake)[1][3] - world.base[1]));
+  }
+  bool run_until(State s, double seconds) {
+    while (t() < seconds && sm->state() != s && is_running(sm->state())) cycle();
+    return sm->state() == s;
+  }
+  double base_to_box() const { return std::hypot(world.wMo[0][3] - world.base[0], world.wMo[1][3] - world.base[1]); }
+  std::string log() const {
+    std::string out;
+    for (const std::string& s : transitions) out += "  " + s + "\n";
+    return out;
+  }
+};
+
+}  // namespace
+
+TEST(FarApproach, FromOneAndAHalfMetresTheFarFixesBringTheBaseWithinReachOfThePose) {
+  const double starts[][3] = {{-1.45, 0.0, 0.0}, {-1.35, 0.25, 0.35}, {-1.40, -0.25, -0.5}};
+  for (const auto& st : starts) {
+    FarRun r(st[0], st[1], st[2]);
+    const double start_range = r.base_to_box();
+    ASSERT_GT(start_range, 1.4);
+    ASSERT_TRUE(r.run_until(S::STATE_BASE_APPROACH, 40)) << state_name(r.sm->state()) << "\n" << r.log();
+    // Driven on the fixes to where the pose is found (the camera within
+    // 1.15 m: the base about as far), not onto the table.
+    EXPECT_LT(r.base_to_box(), 1.20) << r.log();
+    EXPECT_GT(r.base_to_box(), 0.80) << r.log();
+    EXPECT_LE(r.farthest_tracked, kPoseReach);
+    std::printf("far approach from %.2f m (yaw %.0f deg): BASE_APPROACH at %.1f s, %.2f m from the box\n", start_range,
+                st[2] * 180 / M_PI, r.t(), r.base_to_box());
+    ASSERT_TRUE(r.run_until(S::STATE_ARM_PREPARE, 60)) << state_name(r.sm->state()) << "\n" << r.log();
+  }
+}
+
+TEST(FarApproach, WithoutFarFixesTheSameStartStaysInAcquire) {
+  // The same world, the far fixes withheld: the box is never within reach of the pose.
+  FarRun r(-1.45, 0.0, 0.0);
+  ServoCycle cy;
+  while (r.t() < 15 && r.sm->state() == S::STATE_ACQUIRE) {
+    r.sm->on_robot_state(r.world.state(), r.world.utime);
+    tracked_pose_t m = r.world.pose_msg(r.world.cMo(), "o", false);
+    m.status = tracked_pose_t::STATUS_INITIALISING;
+    m.reason = "looking for the object";
+    r.sm->on_object_pose(m, r.world.utime);
+    r.sm->on_hand_pose(r.world.hand_pose(), r.world.utime);
+    cy = r.sm->step(r.world.utime, r.world.utime);
+    r.world.apply(cy.commands);
+  }
+  EXPECT_EQ(r.sm->state(), S::STATE_ACQUIRE);
+  EXPECT_GT(r.base_to_box(), 1.4) << "the base moved without a fix";
+}
+
+TEST(FarApproach, AFixWhereNoBoxIsIsDrivenToThenAbandonedNeverTracking) {
+  FarRun r(-1.45, 0.0, 0.0);
+  // A distractor 1.6 m ahead on the table, 0.3 m left of the box; the box itself never found.
+  r.wMfake = vpHomogeneousMatrix(r.world.wMo[0][3], r.world.wMo[1][3] + 0.3, r.world.wMo[2][3], 0, 0, 0);
+  std::vector<double> base_speed;
+  double drove_until = 0;
+  Eigen::Vector3d last = r.world.base;
+  while (r.t() < 25 && r.sm->state() == S::STATE_ACQUIRE) {
+    r.cycle();
+    if ((r.world.base - last).head<2>().norm() > 1e-4) drove_until = r.t();
+    last = r.world.base;
+  }
+  EXPECT_EQ(r.sm->state(), S::STATE_ACQUIRE) << r.log();
+  // Stopped short of it (0.95 m on the floor, a few cm of overshoot at most) and then given up on.
+  EXPECT_GT(r.nearest_base_to_fake, 0.88);
+  EXPECT_LT(r.nearest_base_to_fake, 1.05);
+  EXPECT_LT(drove_until, 20.0) << "the base kept driving towards the abandoned fix";
+  std::printf("distractor fix: nearest %.2f m, base still from %.1f s\n", r.nearest_base_to_fake, drove_until);
+}
+
+TEST(FarApproach, TheFarFixIsReadOnlyFromInitialisingFarKeypointsMessages) {
+  test::ServoWorld w;
+  w.wMo = vpHomogeneousMatrix(1.5, 0, 0.75, 0, 0, 0);
+  PoseInput p;
+  tracked_pose_t m = w.pose_msg(w.cMo(), "o", false);
+  m.status = tracked_pose_t::STATUS_INITIALISING;
+  m.pose = to_pose(w.cMo());
+  m.detector = "far-keypoints";
+  ASSERT_EQ(accept_tracked_pose(m, "o", "object", w.utime, 1000000, &p), "");
+  ASSERT_TRUE(p.far.has_value());
+  EXPECT_FALSE(p.tracking());
+  EXPECT_NEAR((*p.far)[2][3], w.cMo()[2][3], 1e-9);
+  // Another detector, or LOST, or TRACKING: no far fix.
+  for (int k = 0; k < 3; ++k) {
+    tracked_pose_t n = m;
+    n.source_utime = m.source_utime + 1000 * (k + 1);
+    if (k == 0) n.detector = "mbt-edge+klt";
+    if (k == 1) n.status = tracked_pose_t::STATUS_LOST;
+    if (k == 2) n.status = tracked_pose_t::STATUS_TRACKING;
+    ASSERT_EQ(accept_tracked_pose(n, "o", "object", w.utime, 1000000, &p), "");
+    EXPECT_FALSE(p.far.has_value()) << k;
+  }
+}

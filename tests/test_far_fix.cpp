@@ -1,0 +1,162 @@
+// The object tracker's far fix on simulator renders: the robot 1.1-1.7 m from
+// the box (the paper profile's start), the head turned towards it at the
+// search's pitch, the paper's light and shadows, a distractor on every other
+// view. Where the initialiser finds no pose, the far fix (DetectReport::far)
+// must point at the box: its direction from the camera within 2 degrees of the
+// truth; its range is only coarse. Prints the figures per distance. And
+// attach_far_fix puts it only on the INITIALISING answer of that image.
+#include <gtest/gtest.h>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <visp3/core/vpImageConvert.h>
+#include <algorithm>
+#include <chrono>
+#include <random>
+
+#include "support/test_support.hpp"
+#include "vsgrasp/object_tracker/far_fix.hpp"
+#include "vsgrasp/object_tracker/keypoint_file.hpp"
+#include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
+#include "vsgrasp/sim_app/simulator.hpp"
+#include "vsgrasp/vision/pose_convert.hpp"
+
+using namespace vsgrasp;
+using namespace vsgrasp::test;
+
+namespace {
+double angle_between(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b) {
+  const vpColVector u = a.getTranslationVector(), v = b.getTranslationVector();
+  const double c = vpColVector::dotProd(u, v) / (u.frobeniusNorm() * v.frobeniusNorm());
+  return std::acos(std::clamp(c, -1.0, 1.0));
+}
+}  // namespace
+
+TEST(FarFix, BeyondThePoseRangeTheFarFixPointsAtTheBox) {
+  auto kp = std::make_shared<object::KeypointInitialiser>();
+  kp->load(object::box_keypoints_path());
+  const sim::SimulatorOptions o = sim::options_for_models(source_path("models"), true);
+  sim::Simulator sim(o, {});
+  const camera_info_t info = sim::camera_info_of(o.camera_spec);
+  const vpCameraParameters cam(info.K[0], info.K[4], info.K[2], info.K[5]);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0, 1);
+  cv::RNG noise(7);
+  struct Band {
+    int views = 0, pose = 0, fix = 0, wrong_fix = 0;
+    std::vector<double> bearing_deg, range_ratio;
+  } bands[3];  // base to box 1.1-1.3, 1.3-1.5, 1.5-1.7 m
+  const int views = 24;
+  std::vector<double> detect_ms;
+  for (int i = 0; i < views; ++i) {
+    sim::Scenario s;
+    s.box_x = s.table_near_x + 0.04 + 0.08 * U(rng);
+    s.box_y = -0.35 + 0.70 * U(rng);
+    s.box_yaw = 2 * M_PI * U(rng);
+    s.light_intensity = 0.35 + 1.15 * U(rng);
+    const double laz = 2 * M_PI * U(rng), lel = (29 + 40 * U(rng)) * M_PI / 180;
+    s.light_direction[0] = std::cos(lel) * std::cos(laz);
+    s.light_direction[1] = std::cos(lel) * std::sin(laz);
+    s.light_direction[2] = std::sin(lel);
+    s.shadows = true;
+    if (i % 2) {
+      s.distractor = sim_scenario_t::DISTRACTOR_BOX;
+      s.distractor_size[0] = s.distractor_size[1] = 0.05 + 0.04 * U(rng);
+      s.distractor_size[2] = 0.06 + 0.14 * U(rng);
+      s.distractor_x = s.table_near_x + 0.17 + 0.15 * U(rng);
+      s.distractor_y = s.box_y + (s.box_y > 0 ? -1 : 1) * (0.15 + 0.15 * U(rng));
+    }
+    const int band = i % 3;
+    const double d = 1.1 + 0.2 * band + 0.2 * U(rng), bearing = (U(rng) - 0.5) * 0.6;
+    s.robot_x = s.box_x - d * std::cos(bearing);
+    s.robot_y = s.box_y - d * std::sin(bearing);
+    s.robot_yaw = (U(rng) - 0.5) * 0.8;
+    s.start_joints = {{"HeadPitch", -0.30}, {"HeadYaw", std::atan2(s.box_y - s.robot_y, s.box_x - s.robot_x) - s.robot_yaw}};
+    sim.reset(s, static_cast<uint64_t>(100 + i));
+    const sim_truth_t t = sim.truth();
+    const vpHomogeneousMatrix truth = to_vp(t.wMc).inverse() * to_vp(t.wMo);
+    if (!(truth[2][3] > 0)) continue;
+    const double u = cam.get_u0() + cam.get_px() * truth[0][3] / truth[2][3],
+                 v = cam.get_v0() + cam.get_py() * truth[1][3] / truth[2][3];
+    if (u < 30 || u > 610 || v < 40 || v > 440) continue;  // the box in view
+    Band& b = bands[band];
+    ++b.views;
+    sim::ImageEffects fx;
+    fx.noise_sigma = s.image_noise_sigma;
+    cv::Mat g;
+    cv::cvtColor(sim.renderer()->render(sim.world(), fx, noise), g, cv::COLOR_BGR2GRAY);
+    // The tracker undistorts before the initialiser: so does the test.
+    cv::Mat K = (cv::Mat_<double>(3, 3) << info.K[0], 0, info.K[2], 0, info.K[4], info.K[5], 0, 0, 1), und;
+    cv::undistort(g, und, K, cv::Mat(std::vector<double>(info.distortion.begin(), info.distortion.end())));
+    if (std::getenv("VSGRASP_TEST_DUMP"))
+      cv::imwrite(std::string(std::getenv("VSGRASP_TEST_DUMP")) + "/far_fix_" + std::to_string(i) + ".png", und);
+    vpImage<unsigned char> I;
+    vpImageConvert::convert(und, I);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::optional<vpHomogeneousMatrix> pose = kp->detect(I, cam);
+    detect_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    const object::DetectReport& r = kp->last_report();
+    if (pose) {
+      ++b.pose;
+      EXPECT_FALSE(r.far.has_value());
+      continue;
+    }
+    if (!r.far) continue;
+    ++b.fix;
+    const double err = angle_between(*r.far, truth) * 180 / M_PI;
+    if (err > 2.0) {
+      ++b.wrong_fix;
+      continue;
+    }
+    b.bearing_deg.push_back(err);
+    b.range_ratio.push_back(r.far->getTranslationVector().frobeniusNorm() / truth.getTranslationVector().frobeniusNorm());
+  }
+  int fixes = 0, wrong = 0, without_pose = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Band& b = bands[k];
+    double be = 0, rr_lo = 9, rr_hi = 0;
+    for (double e : b.bearing_deg) be = std::max(be, e);
+    for (double q : b.range_ratio) rr_lo = std::min(rr_lo, q), rr_hi = std::max(rr_hi, q);
+    std::printf("base %.1f-%.1f m from the box: %d views, %d pose, %d far fix (%d wrong), direction error max %.2f deg, "
+                "range ratio %.2f-%.2f\n",
+                1.1 + 0.2 * k, 1.3 + 0.2 * k, b.views, b.pose, b.fix, b.wrong_fix, be, rr_lo, rr_hi);
+    fixes += b.fix;
+    wrong += b.wrong_fix;
+    without_pose += b.views - b.pose;
+  }
+  std::sort(detect_ms.begin(), detect_ms.end());
+  if (!detect_ms.empty()) std::printf("detect: median %.0f ms (wall, this machine's load)\n", detect_ms[detect_ms.size() / 2]);
+  ASSERT_GT(without_pose, 0);
+  // A fix comes on some of the views without a pose (how many is printed:
+  // 2 of 24 when this was written, the search's weak point), and every fix
+  // is on the box.
+  EXPECT_GE(fixes, 1);
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(FarFix, AttachedOnlyToTheInitialisingAnswerOfItsImage) {
+  object::DetectReport r;
+  r.far = vpHomogeneousMatrix(0.1, 0.2, 1.5, 0, 0, 0);
+  r.far_inliers = 9;
+  tracked_pose_t m{};
+  m.status = tracked_pose_t::STATUS_INITIALISING;
+  m.reason = "looking for the object";
+  m.pose = identity_pose();
+  m.detector = "mbt-edge+klt";
+  ASSERT_TRUE(object::attach_far_fix(m, r));
+  EXPECT_EQ(m.detector, object::kFarFixDetector);
+  EXPECT_NEAR(m.pose.translation[2], 1.5, 1e-12);
+  EXPECT_EQ(m.nfeatures, 9);
+  EXPECT_EQ(m.status, tracked_pose_t::STATUS_INITIALISING);
+  // The second detection pending, TRACKING, LOST, or no fix: left alone.
+  for (int k = 0; k < 4; ++k) {
+    tracked_pose_t n{};
+    n.status = k == 1 ? tracked_pose_t::STATUS_TRACKING : k == 2 ? tracked_pose_t::STATUS_LOST : tracked_pose_t::STATUS_INITIALISING;
+    n.reason = k == 0 ? "found, waiting for a second detection to agree" : "looking for the object";
+    n.pose = identity_pose();
+    object::DetectReport none;
+    EXPECT_FALSE(object::attach_far_fix(n, k == 3 ? none : r)) << k;
+    EXPECT_EQ(n.pose.translation[2], 0.0) << k;
+  }
+}
