@@ -161,6 +161,9 @@ if [ "$PAGE_ONLY" = 0 ]; then
   fi
 fi
 
-"$BIN/vsgrasp-results" --runs "$RUNS" --template "$ROOT/docs/results/template.md" --out "$ROOT/docs/results.md" \
+# From the checkout, with RUNS relative to it when it is inside: the page names the folders as a
+# user in the checkout types them, not as this machine's absolute paths.
+cd "$ROOT"
+"$BIN/vsgrasp-results" --runs "${RUNS#"$ROOT"/}" --template "$ROOT/docs/results/template.md" --out "$ROOT/docs/results.md" \
   --figures "$ROOT/docs/results" || status=1
 exit "$status"

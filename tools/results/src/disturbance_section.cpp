@@ -238,7 +238,7 @@ std::string pushed_trial_plot(const ResultsInputs& in) {
   {
     std::ofstream g(script);
     g << "set terminal " << term << " size 900,420\nset output '" << (dir / "push.png").string() << "'\n"
-      << "set xlabel 't since START (s, sim)'\nset ylabel 'error (mm)'\nset grid\nset key top right\n"
+      << "set termoption noenhanced\nset xlabel 't since START (s, sim)'\nset ylabel 'error (mm)'\nset grid\nset key top right\n"
       << "set arrow from " << onset << ", graph 0 to " << onset << ", graph 1 nohead dt 2 lc rgb 'red'\n"
       << "set label 'push' at " << onset << ", graph 0.95 offset 0.5,0 tc rgb 'red'\n"
       << "plot '" << (dir / "push_hand.dat").string() << "' using 1:2 with lines lw 2 title 'hand error (servo, ARM_SERVO)'";
