@@ -67,7 +67,10 @@ for name in ${ONLY//,/ }; do
 done
 # The profiles vsgrasp-trials offers (--profile came with the paper scenario).
 has_profiles=0
-"$BIN/vsgrasp-trials" --help 2>&1 | grep -q -- '--profile' && has_profiles=1
+# (The help is read whole first: `grep -q` on the pipe would exit at the first match and, under
+# pipefail, the SIGPIPE of vsgrasp-trials would make the test fail at random.)
+trials_help="$("$BIN/vsgrasp-trials" --help 2>&1 || true)"
+[[ "$trials_help" == *--profile* ]] && has_profiles=1
 
 # run_trials FOLDER ARGS...: one vsgrasp-trials campaign, its command line in FOLDER/command.txt.
 status=0
