@@ -31,6 +31,24 @@ using namespace vsgrasp::hand;
 
 namespace {
 
+// What both detectors' online loops do with a pose: stamp it on the clock
+// (its processing time from receipt to publication), publish it, count it,
+// and say every 300 frames how many tracked.
+struct PosePublisher {
+  LcmNode& node;
+  const Clock& clock;
+  const std::string& channel;
+  uint64_t processed = 0, tracked = 0;
+  void operator()(tracked_pose_t m, const image_t& img, int64_t recv_utime) {
+    m.utime = clock.is_sim() ? std::max(clock.now(), img.utime) : wall_utime();
+    m.processing_us = wall_utime() - recv_utime;  // receipt to publication
+    node.publish(channel, m);
+    ++processed;
+    if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
+    if (processed % 300 == 0) log_info(processed, " frames, ", tracked, " tracked, ", node.total_rejected(), " rejected messages");
+  }
+};
+
 int run_offline(HandTracker& tracker, const std::string& images, const std::string& video, const std::string& csv) {
   std::string why;
   auto os = camera::open_csv(csv, &why);
@@ -84,7 +102,8 @@ int run_mbt(const CommonOptions& common, const MbtHandParams& params, const std:
   const std::unique_ptr<LcmNode> node = open_lcm_node(common.lcm_url);
   if (!node) return 2;
   Clock clock = make_clock(common);
-  uint64_t tracked = 0, processed = 0, refused_joints = 0;
+  uint64_t refused_joints = 0;
+  PosePublisher publish{*node, clock, out_channel};
   node->subscribe<joint_state_t>(robot_channel, [&](const joint_state_t& js, const MessageInfo&) {
     std::string why;
     if (!prediction->add(js, &why) && ++refused_joints % 100 == 1) log_warn(robot_channel, " refused: ", why);
@@ -95,16 +114,9 @@ int run_mbt(const CommonOptions& common, const MbtHandParams& params, const std:
       [&](const image_t& img, int64_t recv_utime) {
         if (const auto p = prediction->at(img.utime, max_gap_us)) mbt->set_prediction(*p);
         else mbt->clear_prediction();
-        tracked_pose_t m = mbt->process(img);
-        m.utime = clock.is_sim() ? std::max(clock.now(), img.utime) : wall_utime();
-        m.processing_us = wall_utime() - recv_utime;  // receipt to publication
-        node->publish(out_channel, m);
-        ++processed;
-        if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
-        if (processed % 300 == 0)
-          log_info(processed, " frames, ", tracked, " tracked, ", node->total_rejected(), " rejected messages");
+        publish(mbt->process(img), img, recv_utime);
       });
-  log_info(processed, " frames, ", tracked, " tracked, ", st.skipped, " skipped as stale");
+  log_info(publish.processed, " frames, ", publish.tracked, " tracked, ", st.skipped, " skipped as stale");
   return 0;
 }
 
@@ -171,21 +183,13 @@ int main(int argc, char** argv) {
   const std::unique_ptr<LcmNode> node = open_lcm_node(common.lcm_url);
   if (!node) return 2;
   Clock clock = make_clock(common);
-  uint64_t tracked = 0, processed = 0;
+  PosePublisher publish{*node, clock, out_channel};
   log_info("detector ", tracker->detector_name(), ", LCM ", node->url());
   const NewestImageStats st = run_newest_image_loop(
       *node, image_channel, clock, [&](const camera_info_t& info) { tracker->set_camera(info); },
       [&](const image_t& img, int64_t recv_utime) {
-        tracked_pose_t m = tracker->process(img);
-        m.utime = clock.is_sim() ? std::max(clock.now(), img.utime) : wall_utime();
-        m.processing_us = wall_utime() - recv_utime;  // receipt to publication
-        node->publish(out_channel, m);
-        ++processed;
-        if (m.status == tracked_pose_t::STATUS_TRACKING) ++tracked;
-        if (processed % 300 == 0)
-          log_info(processed, " frames, ", tracked, " tracked, ", node->total_rejected(), " rejected messages");
+        publish(tracker->process(img), img, recv_utime);
       });
-  const uint64_t skipped = st.skipped;
-  log_info(processed, " frames, ", tracked, " tracked, ", skipped, " skipped as stale");
+  log_info(publish.processed, " frames, ", publish.tracked, " tracked, ", st.skipped, " skipped as stale");
   return 0;
 }
