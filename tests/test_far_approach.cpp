@@ -164,3 +164,31 @@ TEST(FarApproach, TheFarFixIsReadOnlyFromInitialisingFarKeypointsMessages) {
     EXPECT_FALSE(p.far.has_value()) << k;
   }
 }
+
+TEST(FarApproach, AFixOffTheTablesPlaneOrAtTheWrongRangeIsNotDrivenTo) {
+  // A textured patch 0.6 m above the box (on the wall behind it: its ray goes
+  // up, it never meets the box's plane), and the box's own direction with a
+  // range half the true one (the ray meets the plane at twice the fix's
+  // range): neither is on the box, the base does not move.
+  for (int k = 0; k < 2; ++k) {
+    FarRun r(-1.45, 0.0, 0.0);
+    if (k == 0) r.wMfake = vpHomogeneousMatrix(r.world.wMo[0][3] + 0.3, r.world.wMo[1][3], r.world.wMo[2][3] + 0.6, 0, 0, 0);
+    else r.range_scale = 0.5;
+    while (r.t() < 15 && r.sm->state() == S::STATE_ACQUIRE) r.cycle();
+    EXPECT_EQ(r.sm->state(), S::STATE_ACQUIRE) << k << "\n" << r.log();
+    EXPECT_GT(r.base_to_box(), 1.4) << k << ": the base drove towards a fix off the box's plane";
+  }
+}
+
+TEST(FarApproach, TheTextureSearchsFixIsReadLikeTheKeypointsOne) {
+  test::ServoWorld w;
+  w.wMo = vpHomogeneousMatrix(1.5, 0, 0.75, 0, 0, 0);
+  PoseInput p;
+  tracked_pose_t m = w.pose_msg(w.cMo(), "o", false);
+  m.status = tracked_pose_t::STATUS_INITIALISING;
+  m.pose = to_pose(w.cMo());
+  m.detector = "far-texture";
+  ASSERT_EQ(accept_tracked_pose(m, "o", "object", w.utime, 1000000, &p), "");
+  ASSERT_TRUE(p.far.has_value());
+  EXPECT_FALSE(p.tracking());
+}

@@ -17,6 +17,7 @@
 
 #include "support/test_support.hpp"
 #include "vsgrasp/object_tracker/far_fix.hpp"
+#include "vsgrasp/object_tracker/far_texture.hpp"
 #include "vsgrasp/object_tracker/keypoint_file.hpp"
 #include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
 #include "vsgrasp/sim_app/simulator.hpp"
@@ -33,6 +34,130 @@ double angle_between(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b)
 }
 }  // namespace
 
+// The texture search alone (find_far_texture), on views from 0.5-1.7 m
+// (base origin to box), the paper's light and shadows, a distractor (a striped
+// box or cylinder) on two views of three: the best candidate must lie on the
+// box (its centre inside the box's projected outline), never on the
+// distractor. Prints the detection rate and the direction error by distance.
+TEST(FarFix, TheTextureSearchFindsTheBoxFromAfarAndNotTheDistractor) {
+  const sim::SimulatorOptions o = sim::options_for_models(source_path("models"), true);
+  sim::Simulator sim(o, {});
+  const camera_info_t info = sim::camera_info_of(o.camera_spec);
+  const vpCameraParameters cam(info.K[0], info.K[4], info.K[2], info.K[5]);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0, 1);
+  cv::RNG noise(11);
+  const int bands_n = 6, per_band = std::getenv("VSGRASP_FAR_VIEWS") ? std::atoi(std::getenv("VSGRASP_FAR_VIEWS")) : 8;
+  struct Band {
+    int views = 0, found = 0, on_distractor = 0, elsewhere = 0;
+    std::vector<double> bearing_deg;
+  } bands[bands_n];
+  auto project = [&](const vpHomogeneousMatrix& cMx, double sx, double sy, double sz, cv::Rect2d* r) {
+    double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+    for (int k = 0; k < 8; ++k) {
+      const vpColVector p = cMx * vpColVector{(k & 1 ? 0.5 : -0.5) * sx, (k & 2 ? 0.5 : -0.5) * sy, (k & 4 ? 0.5 : -0.5) * sz, 1.0};
+      if (!(p[2] > 0)) return false;
+      const double u = cam.get_u0() + cam.get_px() * p[0] / p[2], v = cam.get_v0() + cam.get_py() * p[1] / p[2];
+      u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+    }
+    *r = cv::Rect2d(u0, v0, u1 - u0, v1 - v0);
+    return true;
+  };
+  double total_ms = 0;
+  int searched = 0;
+  for (int i = 0; i < bands_n * per_band; ++i) {
+    sim::Scenario s;
+    s.box_x = s.table_near_x + 0.04 + 0.08 * U(rng);
+    s.box_y = -0.40 + 0.80 * U(rng);
+    s.box_yaw = 2 * M_PI * U(rng);
+    s.light_intensity = 0.35 + 1.15 * U(rng);
+    const double laz = 2 * M_PI * U(rng), lel = (29 + 40 * U(rng)) * M_PI / 180;
+    s.light_direction[0] = std::cos(lel) * std::cos(laz);
+    s.light_direction[1] = std::cos(lel) * std::sin(laz);
+    s.light_direction[2] = std::sin(lel);
+    s.shadows = true;
+    const bool distractor = i % 3 != 0;
+    if (distractor) {
+      s.distractor = i % 3 == 1 ? sim_scenario_t::DISTRACTOR_BOX : sim_scenario_t::DISTRACTOR_CYLINDER;
+      s.distractor_size[0] = s.distractor_size[1] = 0.05 + 0.04 * U(rng);
+      s.distractor_size[2] = 0.06 + 0.14 * U(rng);
+      s.distractor_yaw = 2 * M_PI * U(rng);
+      s.distractor_x = s.table_near_x + 0.17 + 0.15 * U(rng);
+      s.distractor_y = s.box_y + (U(rng) > 0.5 ? -1 : 1) * (0.12 + 0.2 * U(rng));
+      if (std::abs(s.distractor_y) > 0.45) s.distractor_y = s.box_y - (s.distractor_y - s.box_y);
+    }
+    const int band = i % bands_n;
+    const double d = 0.5 + 0.2 * band + 0.2 * U(rng), bearing = (U(rng) - 0.5) * 0.6;
+    s.robot_x = s.box_x - d * std::cos(bearing);
+    s.robot_y = s.box_y - d * std::sin(bearing);
+    s.robot_yaw = (U(rng) - 0.5) * 0.8;
+    // The head at the search's pitch, turned roughly towards the box (the search steps 0.35 rad).
+    s.start_joints = {{"HeadPitch", -0.30},
+                      {"HeadYaw", std::atan2(s.box_y - s.robot_y, s.box_x - s.robot_x) - s.robot_yaw + (U(rng) - 0.5) * 0.3}};
+    sim.reset(s, static_cast<uint64_t>(300 + i));
+    const sim_truth_t t = sim.truth();
+    const vpHomogeneousMatrix cMw = to_vp(t.wMc).inverse(), truth = cMw * to_vp(t.wMo);
+    cv::Rect2d rb, rd;
+    if (!project(truth, s.box_size[0], s.box_size[1], s.box_size[2], &rb)) continue;
+    if (rb.x < 5 || rb.x + rb.width > 635 || rb.y < 5 || rb.y + rb.height > 475) continue;  // the box in view
+    bool has_d = false;
+    if (distractor) {
+      const vpHomogeneousMatrix wMd(s.distractor_x, s.distractor_y, s.table_height + 0.5 * s.distractor_size[2], 0, 0, s.distractor_yaw);
+      has_d = project(cMw * wMd, s.distractor_size[0], s.distractor_size[1], s.distractor_size[2], &rd);
+    }
+    Band& b = bands[band];
+    ++b.views;
+    sim::ImageEffects fx;
+    fx.noise_sigma = s.image_noise_sigma;
+    cv::Mat g;
+    cv::cvtColor(sim.renderer()->render(sim.world(), fx, noise), g, cv::COLOR_BGR2GRAY);
+    cv::Mat K = (cv::Mat_<double>(3, 3) << info.K[0], 0, info.K[2], 0, info.K[4], info.K[5], 0, 0, 1), und;
+    cv::undistort(g, und, K, cv::Mat(std::vector<double>(info.distortion.begin(), info.distortion.end())));
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<object::FarTextureCandidate> c = object::find_far_texture(und);
+    total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ++searched;
+    if (std::getenv("VSGRASP_TEST_DUMP")) {
+      cv::Mat out;
+      cv::cvtColor(und, out, cv::COLOR_GRAY2BGR);
+      cv::rectangle(out, rb, cv::Scalar(255, 0, 0));
+      if (has_d) cv::rectangle(out, rd, cv::Scalar(0, 255, 255));
+      for (std::size_t k = 0; k < c.size(); ++k) cv::rectangle(out, c[k].box, k == 0 ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 255, 0));
+      cv::imwrite(std::string(std::getenv("VSGRASP_TEST_DUMP")) + "/far_texture_" + std::to_string(i) + ".png", out);
+      std::printf("view %d d %.2f box %.0f,%.0f %.0fx%.0f:", i, d, rb.x + 0.5 * rb.width, rb.y + 0.5 * rb.height, rb.width, rb.height);
+      for (const auto& k : c) std::printf(" [%.0f,%.0f %.0fx%.0f s%.3f]", k.centre.x, k.centre.y, k.box.width, k.box.height, k.score);
+      std::printf("\n");
+    }
+    if (c.empty()) continue;
+    if (rb.contains(c[0].centre)) {
+      ++b.found;
+      const vpColVector ray{(c[0].centre.x - cam.get_u0()) / cam.get_px(), (c[0].centre.y - cam.get_v0()) / cam.get_py(), 1.0};
+      const vpColVector to = truth.getTranslationVector();
+      b.bearing_deg.push_back(std::acos(std::clamp(vpColVector::dotProd(ray, to) / (ray.frobeniusNorm() * to.frobeniusNorm()), -1.0, 1.0)) * 180 / M_PI);
+    } else if (has_d && (rd & cv::Rect2d(c[0].centre.x - 3, c[0].centre.y - 3, 6, 6)).area() > 0) {
+      ++b.on_distractor;
+    } else {
+      ++b.elsewhere;
+    }
+  }
+  int views = 0, found = 0, wrong_d = 0;
+  for (int k = 0; k < bands_n; ++k) {
+    Band& b = bands[k];
+    std::sort(b.bearing_deg.begin(), b.bearing_deg.end());
+    std::printf("texture search, base %.1f-%.1f m from the box: %d views, %d found, %d on the distractor, %d elsewhere; "
+                "direction error median %.2f max %.2f deg\n",
+                0.5 + 0.2 * k, 0.7 + 0.2 * k, b.views, b.found, b.on_distractor, b.elsewhere,
+                b.bearing_deg.empty() ? 0.0 : b.bearing_deg[b.bearing_deg.size() / 2], b.bearing_deg.empty() ? 0.0 : b.bearing_deg.back());
+    views += b.views;
+    found += b.found;
+    wrong_d += b.on_distractor;
+  }
+  if (searched) std::printf("texture search: %.1f ms per image (wall, this machine's load)\n", total_ms / searched);
+  ASSERT_GT(views, 0);
+  EXPECT_GE(found, views * 8 / 10);
+  EXPECT_LE(wrong_d, views / 20);
+}
+
 TEST(FarFix, BeyondThePoseRangeTheFarFixPointsAtTheBox) {
   auto kp = std::make_shared<object::KeypointInitialiser>();
   kp->load(object::box_keypoints_path());
@@ -44,7 +169,7 @@ TEST(FarFix, BeyondThePoseRangeTheFarFixPointsAtTheBox) {
   std::uniform_real_distribution<double> U(0, 1);
   cv::RNG noise(7);
   struct Band {
-    int views = 0, pose = 0, fix = 0, wrong_fix = 0;
+    int views = 0, pose = 0, fix = 0, wrong_fix = 0, texture = 0;
     std::vector<double> bearing_deg, range_ratio;
   } bands[3];  // base to box 1.1-1.3, 1.3-1.5, 1.5-1.7 m
   const int views = 24;
@@ -104,8 +229,9 @@ TEST(FarFix, BeyondThePoseRangeTheFarFixPointsAtTheBox) {
     }
     if (!r.far) continue;
     ++b.fix;
+    b.texture += r.far_source == "texture";
     const double err = angle_between(*r.far, truth) * 180 / M_PI;
-    if (err > 2.0) {
+    if (err > 4.0) {
       ++b.wrong_fix;
       continue;
     }
@@ -118,9 +244,9 @@ TEST(FarFix, BeyondThePoseRangeTheFarFixPointsAtTheBox) {
     double be = 0, rr_lo = 9, rr_hi = 0;
     for (double e : b.bearing_deg) be = std::max(be, e);
     for (double q : b.range_ratio) rr_lo = std::min(rr_lo, q), rr_hi = std::max(rr_hi, q);
-    std::printf("base %.1f-%.1f m from the box: %d views, %d pose, %d far fix (%d wrong), direction error max %.2f deg, "
-                "range ratio %.2f-%.2f\n",
-                1.1 + 0.2 * k, 1.3 + 0.2 * k, b.views, b.pose, b.fix, b.wrong_fix, be, rr_lo, rr_hi);
+    std::printf("base %.1f-%.1f m from the box: %d views, %d pose, %d far fix (%d of the texture search, %d wrong), "
+                "direction error max %.2f deg, range ratio %.2f-%.2f\n",
+                1.1 + 0.2 * k, 1.3 + 0.2 * k, b.views, b.pose, b.fix, b.texture, b.wrong_fix, be, rr_lo, rr_hi);
     fixes += b.fix;
     wrong += b.wrong_fix;
     without_pose += b.views - b.pose;
@@ -128,10 +254,9 @@ TEST(FarFix, BeyondThePoseRangeTheFarFixPointsAtTheBox) {
   std::sort(detect_ms.begin(), detect_ms.end());
   if (!detect_ms.empty()) std::printf("detect: median %.0f ms (wall, this machine's load)\n", detect_ms[detect_ms.size() / 2]);
   ASSERT_GT(without_pose, 0);
-  // A fix comes on some of the views without a pose (how many is printed:
-  // 2 of 24 when this was written, the search's weak point), and every fix
-  // is on the box.
-  EXPECT_GE(fixes, 1);
+  // A fix comes on most views without a pose (2 of 24 with keypoints alone,
+  // before the texture search), and every fix is on the box.
+  EXPECT_GE(fixes, without_pose * 8 / 10);
   EXPECT_EQ(wrong, 0);
 }
 

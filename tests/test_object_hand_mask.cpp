@@ -272,4 +272,32 @@ TEST(ObjectHandMask, HandComingDownOverTheBoxTrackedHonestlyWithTheMask) {
   const tracked_pose_t back = masked->process(img, 1000000 + (f + 1) * 66666);
   EXPECT_EQ(back.status, tracked_pose_t::STATUS_TRACKING) << back.reason;
   EXPECT_LT(translation_distance(to_vp(back.pose), cMo), 0.005);
+
+  // The margin is not the hand: a mask over the left 80% of the box's
+  // projection is occluding when it is all there is, but around a hand that
+  // hides none of the box (set_hand_mask's hand_core) it only keeps the
+  // features out: the box is tracked on the rest, on the box.
+  double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+  for (int i = 0; i < 8; ++i) {
+    vpColVector X(4, 1.0);
+    X[0] = i & 1 ? kBoxMax.x() : kBoxMin.x(), X[1] = i & 2 ? kBoxMax.y() : kBoxMin.y(), X[2] = i & 4 ? kBoxMax.z() : kBoxMin.z();
+    const vpColVector c = cMo * X;
+    const double u = masked->pinhole().get_u0() + masked->pinhole().get_px() * c[0] / c[2];
+    const double v = masked->pinhole().get_v0() + masked->pinhole().get_py() * c[1] / c[2];
+    u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+  }
+  cv::Mat left(info.height, info.width, CV_8UC1, cv::Scalar(0));
+  cv::rectangle(left, cv::Point(static_cast<int>(u0) - 5, static_cast<int>(v0) - 5),
+                cv::Point(static_cast<int>(u0 + 0.8 * (u1 - u0)), static_cast<int>(v1) + 5), cv::Scalar(255), cv::FILLED);
+  masked->set_hand_mask(left);
+  const tracked_pose_t margin_only = masked->process(img, 1000000 + (f + 2) * 66666);
+  EXPECT_NE(margin_only.reason.find("of the box outside its silhouette"), std::string::npos) << margin_only.reason;
+  masked->set_hand_mask(left, cv::Mat(info.height, info.width, CV_8UC1, cv::Scalar(0)));
+  const tracked_pose_t beside = masked->process(img, 1000000 + (f + 3) * 66666);
+  EXPECT_NEAR(masked->last_visible_fraction(), 1.0, 1e-9);
+  // (Too few features left outside the mask would still be LOST, for that reason.)
+  EXPECT_EQ(beside.reason.find("of the box outside its silhouette"), std::string::npos) << beside.reason;
+  if (beside.status == tracked_pose_t::STATUS_TRACKING) {
+    EXPECT_LT(translation_distance(to_vp(beside.pose), cMo), 0.005);
+  }
 }

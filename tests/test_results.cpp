@@ -303,6 +303,33 @@ TEST(LoopLatency, CaptureStampFromImageMetadata) {
   EXPECT_EQ(trials::capture_wall_utime(img), 0);
 }
 
+TEST(LoopLatency, CameraStageSplitsAtThePublishStamp) {
+  trials::LoopLatency l;
+  // Captured at 100, handed to LCM at 106, on the bus at 106.5 (ms).
+  l.on_image(1, 100'000, 106'500, 106'000);
+  l.on_command(1, 120'000);
+  // No publish stamp (an older simulator): the camera stage only.
+  l.on_image(2, 200'000, 204'000);
+  l.on_command(2, 220'000);
+  // A publish stamp before the capture is not believed.
+  l.on_image(3, 300'000, 305'000, 299'000);
+  l.on_command(3, 320'000);
+  EXPECT_EQ(l.samples("camera"), (std::vector<double>{6.5, 4.0, 5.0}));
+  EXPECT_EQ(l.samples("camera_render"), (std::vector<double>{6.0}));
+  EXPECT_EQ(l.samples("camera_transport"), (std::vector<double>{0.5}));
+  image_t img{};
+  EXPECT_EQ(trials::publish_wall_utime(img), 0);
+  image_metadata_t m;
+  m.key = trials::kPublishWallKey;
+  const std::string v = "1734200000123999";
+  m.value.assign(v.begin(), v.end());
+  m.n = static_cast<int32_t>(v.size());
+  img.metadata.push_back(m);
+  img.nmetadata = 1;
+  EXPECT_EQ(trials::publish_wall_utime(img), 1734200000123999);
+  EXPECT_EQ(trials::capture_wall_utime(img), 0);  // the other key
+}
+
 TEST(TrialsOptions, SweepOnlyRunsNoMainGroup) {
   auto p = trials::parse_trials_arguments(
       {"--trials", "2", "--seed", "5", "--mode", "pbvs", "--out", "/tmp/x", "--sweep-linf", "0.02,0.1", "--gain", "0.06,0.1,3",

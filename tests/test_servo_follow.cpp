@@ -260,4 +260,88 @@ TEST(ServoFollow, ABoxPushedOutOfTheArmsReachIsApproachedAgainAndGrasped) {
   EXPECT_EQ(f.sm->servo_state().run.follow.bad_pose_commands, 0u);
 }
 
+TEST(ServoFollow, ABoxPushedUnderTheDescendingHandRestartsTheDescentFromAbove) {
+  Follow f(false);
+  ASSERT_TRUE(f.run_until(S::STATE_ARM_SERVO, 15 * 90)) << f.log();
+  for (int i = 0; i < 15 * 30 && f.sm->servo_state().phase() != Phase::Descent; ++i) f.cycle();
+  ASSERT_EQ(f.sm->servo_state().phase(), Phase::Descent) << f.log();
+  for (int i = 0; i < 5; ++i) f.cycle();
+  const double z_push = f.world.wMh()[2][3];
+  f.push(-0.03, 0.0, 0.10);  // 3 cm towards the robot, under the hand
+  // The descent starts again from above: the hand rises before it comes down on the box where it is.
+  double highest = f.world.wMh()[2][3];
+  for (int i = 0; i < 15 * 3 && f.sm->state() == S::STATE_ARM_SERVO; ++i) {
+    f.cycle();
+    highest = std::max(highest, f.world.wMh()[2][3]);
+  }
+  EXPECT_GE(f.sm->servo_state().run.follow.redescents, 1u) << f.log();
+  EXPECT_GT(highest, z_push + 0.01) << f.log();
+  ASSERT_TRUE(f.run_until(S::STATE_GRASP, 15 * 60)) << state_name(f.sm->state()) << "\n" << f.log();
+  EXPECT_LT(f.world.grasp_miss(), 0.005);
+  EXPECT_EQ(f.sm->servo_state().run.follow.bad_pose_commands, 0u);
+}
+
+TEST(ServoFollow, AnUndisturbedGraspNeverRestartsItsDescent) {
+  Follow f(false);
+  ASSERT_TRUE(f.run_until(S::STATE_GRASP, 15 * 120)) << state_name(f.sm->state()) << "\n" << f.log();
+  EXPECT_EQ(f.sm->servo_state().run.follow.redescents, 0u) << f.log();
+  EXPECT_EQ(f.sm->servo_state().run.follow.contradicted, 0u) << f.log();
+}
+
+TEST(ServoFollow, ADepthErrorOfTheTrackerIsTakenBackOntoTheTable) {
+  // From ARM_SERVO on, every image places the box 2.5 cm too far along the
+  // camera's ray (the model-based tracker's error after a push): the followed
+  // object, put back at the look's height along that ray, is where the box is.
+  Follow f(false);
+  ASSERT_TRUE(f.run_until(S::STATE_ARM_SERVO, 15 * 90)) << f.log();
+  for (int i = 0; i < 15 * 60 && f.sm->state() != S::STATE_GRASP; ++i) {
+    vpHomogeneousMatrix seen = f.world.cMo();
+    const double r = seen.getTranslationVector().frobeniusNorm();
+    for (int k = 0; k < 3; ++k) seen[k][3] *= 1.0 + 0.025 / r;
+    f.cycle(&seen);
+  }
+  ASSERT_EQ(f.sm->state(), S::STATE_GRASP) << f.log();
+  EXPECT_LT(f.world.grasp_miss(), 0.005);
+}
+
+TEST(ServoFollow, ATrackerJumpInStage1HoldsTheBaseInFollowModeOnly) {
+  for (int latch = 0; latch < 2; ++latch) {
+    Follow f(latch == 1);
+    ASSERT_TRUE(f.run_until(S::STATE_BASE_APPROACH, 15 * 30)) << f.log();
+    for (int i = 0; i < 5; ++i) f.cycle();
+    ASSERT_EQ(f.sm->state(), S::STATE_BASE_APPROACH) << f.log();
+    // Three images with the box seen 6 cm off; it has not moved.
+    for (int i = 0; i < 3; ++i) {
+      const vpHomogeneousMatrix wrong = f.world.cMo() * vpHomogeneousMatrix(0.06, 0.0, 0.0, 0, 0, 0);
+      const ServoCycle cy = f.cycle(&wrong);
+      if (latch == 0) {
+        EXPECT_EQ(cy.status.state, S::STATE_HOLD) << i << ": " << cy.status.transition_reason;
+        EXPECT_TRUE(zero(cy.commands)) << i;
+        EXPECT_NE(cy.status.transition_reason.find("contradicts"), std::string::npos) << cy.status.transition_reason;
+      } else {
+        EXPECT_EQ(cy.status.state, S::STATE_BASE_APPROACH) << "latched: stage 1 as before";
+      }
+    }
+    if (latch == 0) {
+      EXPECT_EQ(f.sm->servo_state().hold.resume, S::STATE_BASE_APPROACH);
+      EXPECT_EQ(f.cycle().status.state, S::STATE_BASE_APPROACH) << "the tracker back on the box";
+      EXPECT_EQ(f.sm->servo_state().run.follow.held_cycles, 3u);
+      EXPECT_EQ(f.sm->servo_state().run.follow.reanchors, 0u);
+    }
+    ASSERT_TRUE(f.run_until(S::STATE_DONE, 15 * 120)) << state_name(f.sm->state()) << "\n" << f.log();
+    EXPECT_TRUE(f.world.grasped);
+    EXPECT_EQ(f.sm->servo_state().run.follow.bad_pose_commands, 0u);
+  }
+}
+
+TEST(ServoFollow, ABoxPushedInStage1IsFollowedWithoutHold) {
+  Follow f(false);
+  ASSERT_TRUE(f.run_until(S::STATE_BASE_APPROACH, 15 * 30)) << f.log();
+  for (int i = 0; i < 3; ++i) f.cycle();
+  f.push(0.02, -0.02, 0.10);
+  ASSERT_TRUE(f.run_until(S::STATE_DONE, 15 * 120)) << state_name(f.sm->state()) << "\n" << f.log();
+  EXPECT_TRUE(f.world.grasped);
+  EXPECT_EQ(f.sm->servo_state().run.follow.contradicted, 0u) << f.log();
+}
+
 }  // namespace

@@ -217,6 +217,38 @@ TEST(ServoStateMachine, LostHandInArmServoHoldsAndResumes) {
   EXPECT_TRUE(f.run_until(S::STATE_DONE, 15 * 60)) << f.log();
 }
 
+// The kinematic world has no box top to rest on, so a "resting on the
+// object's top" grasp there is a false contact. Time in HOLD (the hand pose
+// stale, as a loaded machine makes it) and cycles without a new hand image are
+// no evidence of a stalled descent: after a resume the descent goes on and
+// ends converged.
+TEST(ServoStateMachine, HoldInTheDescentIsNotAContact) {
+  Fixture f;
+  f.start();
+  ASSERT_TRUE(f.run_until(S::STATE_ARM_SERVO, 15 * 90)) << state_name(f.sm->state()) << "\n" << f.log();
+  ServoCycle cy = f.cycle();
+  for (int i = 0; i < 15 * 30 && !(f.sm->servo_state().phase() == Phase::Descent &&
+                                   cy.status.error_translation < 0.010 && cy.status.error[2] > 0.001);
+       ++i)
+    cy = f.cycle();
+  ASSERT_EQ(f.sm->state(), S::STATE_ARM_SERVO) << f.log();
+  ASSERT_EQ(f.sm->servo_state().phase(), Phase::Descent) << f.log();
+  // The arm stops (the robot's watchdog: the commands came late), then the
+  // hand pose stops coming: HOLD for 0.8 s with the hand where it was.
+  for (int i = 0; i < 14; ++i) {
+    f.sm->on_robot_state(f.world.state(), f.world.utime);
+    f.sm->on_object_pose(f.world.object_pose(), f.world.utime);
+    if (i < 2) f.sm->on_hand_pose(f.world.hand_pose(), f.world.utime);
+    cy = f.sm->step(f.world.utime, f.world.utime);
+    if (cy.transitioned) f.transitions.push_back(cy.status.state_name + ": " + cy.status.transition_reason);
+    f.world.apply(ServoCommands{});
+  }
+  EXPECT_EQ(f.sm->servo_state().hold.resume, S::STATE_ARM_SERVO) << f.log();
+  ASSERT_TRUE(f.run_until(S::STATE_GRASP, 15 * 30)) << f.log();
+  EXPECT_EQ(f.transitions.back().find("resting"), std::string::npos) << f.log();
+  EXPECT_NE(f.transitions.back().find("stage 2 converged"), std::string::npos) << f.log();
+}
+
 TEST(ServoStateMachine, EveryFailurePathEndsInASafeStop) {
   // STOP and ABORT from any running state; per-state time-out; missing grasp offset.
   for (int which = 0; which < 3; ++which) {

@@ -2,8 +2,12 @@
 // bad commands, determinism, inaccurate joint sensing, the grasp criterion.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "sim_fixtures.hpp"
 #include "vsgrasp/sim_app/simulator.hpp"
@@ -198,4 +202,90 @@ TEST(Simulator, InvalidResetIsRefusedAndTheWorldKept) {
   EXPECT_FALSE(sim.on_control(c, &why));
   c.command = 42;
   EXPECT_FALSE(sim.on_control(c, &why));
+}
+
+// Each image carries the wall instants of its capture and of its hand-over to
+// LCM (vsgrasp-trials --latency splits its camera stage there), in that order.
+TEST(Simulator, ImagesCarryTheirCaptureAndPublishWallStamps) {
+  std::vector<image_t> images;
+  SimOutputs out;
+  out.camera = [&](const image_t& img, const camera_info_t&) { images.push_back(img); };
+  Simulator sim(options(true), out);
+  const int64_t frame = sim.advance_frame();
+  ASSERT_EQ(images.size(), 1u);
+  EXPECT_EQ(images[0].utime, frame);
+  std::map<std::string, int64_t> stamp;
+  for (const auto& m : images[0].metadata) stamp[m.key] = std::stoll(std::string(m.value.begin(), m.value.end()));
+  EXPECT_EQ(images[0].nmetadata, static_cast<int32_t>(images[0].metadata.size()));
+  ASSERT_EQ(stamp.count("capture_wall_utime"), 1u);
+  ASSERT_EQ(stamp.count("publish_wall_utime"), 1u);
+  EXPECT_GT(stamp["capture_wall_utime"], 0);
+  // The render lies between the two: the hand-over is after the capture.
+  EXPECT_GT(stamp["publish_wall_utime"], stamp["capture_wall_utime"]);
+}
+
+// Real time renders the next capture in the wait before its step: the image
+// is the one the step would have rendered (same pixels, same noise draw), with
+// the step's wall instant as its capture stamp.
+TEST(Simulator, ImageRenderedAheadIsTheImageOfItsStep) {
+  // Instants an hour from now (system clock, us): the simulator is ahead of them.
+  const int64_t now = std::chrono::duration_cast<std::chrono::microseconds>(
+                          std::chrono::system_clock::now().time_since_epoch()).count();
+  static int64_t kLater = 0;
+  kLater = now + 3'600'000'000LL;
+  auto frames = [](bool ahead) {
+    std::vector<image_t> images;
+    SimOutputs out;
+    out.camera = [&](const image_t& img, const camera_info_t&) { images.push_back(img); };
+    Simulator sim(options(true), out);
+    sim_control_t reset;
+    reset.command = sim_control_t::COMMAND_RESET;
+    reset.seed = 7;
+    reset.scenario = unset_scenario_message(false);
+    EXPECT_TRUE(sim.on_control(reset));
+    const std::map<std::string, double> v = {{"RShoulderPitch", -0.4}, {"RElbowRoll", 0.5}};
+    for (int i = 0; i < 40 && images.size() < 3; ++i) {
+      sim.on_arm_command(arm_command(v, sim.utime()));
+      if (ahead) sim.render_ahead(kLater + i);
+      sim.step();
+    }
+    return images;
+  };
+  const std::vector<image_t> plain = frames(false), ahead = frames(true);
+  ASSERT_EQ(plain.size(), 3u);
+  ASSERT_EQ(ahead.size(), 3u);
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    EXPECT_EQ(ahead[i].utime, plain[i].utime);
+    EXPECT_TRUE(ahead[i].data == plain[i].data) << "image " << i;
+  }
+  EXPECT_NE(plain[1].data, plain[2].data);  // the arm moved between them
+  auto capture_stamp = [](const image_t& img) {
+    for (const auto& m : img.metadata)
+      if (m.key == "capture_wall_utime") return std::stoll(std::string(m.value.begin(), m.value.end()));
+    return 0LL;
+  };
+  // Captured at steps 0, 16 and 32 (15 fps, 240 Hz), each stamped with the instant given before its step.
+  EXPECT_EQ(capture_stamp(ahead[0]), kLater);
+  EXPECT_EQ(capture_stamp(ahead[1]), kLater + 16);
+  EXPECT_EQ(capture_stamp(ahead[2]), kLater + 32);
+  EXPECT_GE(capture_stamp(plain[1]), now);  // not rendered ahead: stamped at the capture
+  EXPECT_LT(capture_stamp(plain[1]), kLater);
+}
+
+// An instant already past (the simulator behind the wall clock) is not
+// stamped: the capture is when the render starts, as without rendering ahead.
+TEST(Simulator, ImageRenderedAheadOfAPastInstantIsStampedAtItsRender) {
+  std::vector<image_t> images;
+  SimOutputs out;
+  out.camera = [&](const image_t& img, const camera_info_t&) { images.push_back(img); };
+  Simulator sim(options(true), out);
+  const int64_t before = std::chrono::duration_cast<std::chrono::microseconds>(
+                             std::chrono::system_clock::now().time_since_epoch()).count();
+  sim.render_ahead(before - 500'000);
+  sim.step();
+  ASSERT_EQ(images.size(), 1u);
+  int64_t stamp = 0;
+  for (const auto& m : images[0].metadata)
+    if (m.key == "capture_wall_utime") stamp = std::stoll(std::string(m.value.begin(), m.value.end()));
+  EXPECT_GE(stamp, before);
 }

@@ -9,6 +9,8 @@ add_library(vsgrasp_hand_tracker
   src/hand_tracker.cpp
   src/hand_cad_model.cpp
   src/hand_pose_prediction.cpp
+  src/hand_edge_search.cpp
+  src/fused_hand_detector.cpp
   src/mbt_hand_detector.cpp)
 target_include_directories(vsgrasp_hand_tracker PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(vsgrasp_hand_tracker PUBLIC vsgrasp_files vsgrasp_lcmtypes vsgrasp_robot_model ${OpenCV_LIBS} ${VISP_LIBRARIES}

@@ -1,5 +1,5 @@
 add_library(vsgrasp_object_tracker src/model_files.cpp src/object_tracker.cpp src/keypoint_initialiser.cpp
-  src/keypoint_file.cpp src/far_fix.cpp)
+  src/keypoint_file.cpp src/far_fix.cpp src/far_texture.cpp)
 # The hand mask: the hand's silhouette from the robot model, and the hand pose of each image.
 target_sources(vsgrasp_object_tracker PRIVATE src/hand_silhouette.cpp src/hand_pose_match.cpp)
 # The box's keypoint learning data is made at build time (tools/learn_box, target

@@ -28,6 +28,7 @@ add_library(vsgrasp_servo
   src/stages/motion.cpp
   src/stages/hold.cpp
   src/stages/follow.cpp
+  src/stages/reach.cpp
   src/stages/acquire.cpp
   src/stages/base_approach.cpp
   src/stages/arm_prepare.cpp

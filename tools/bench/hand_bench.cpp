@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -33,6 +34,15 @@
 
 using namespace vsgrasp;
 using clk = std::chrono::steady_clock;
+
+namespace {
+// This thread's CPU time (ms): the markerless tracker's cost, whatever else the machine runs.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+}  // namespace
 using vsgrasp::sim::look_at;
 using vsgrasp::report::percentile;
 using vsgrasp::report::rounded;
@@ -85,6 +95,10 @@ int main(int argc, char** argv) {
   app.add_option("--mbt-init-range", mp.init_range_px, "mbt: edge search range from a prediction (px)")->capture_default_str();
   app.add_option("--mbt-init-iterations", mp.init_iterations, "mbt: track() passes from a prediction")->capture_default_str();
   app.add_option("--mbt-converged", mp.init_converged_m, "mbt: passes stop when the pose moves less (m)")->capture_default_str();
+  bool no_coarse = false;
+  app.add_flag("--mbt-no-coarse", no_coarse, "mbt: ViSP from the prediction alone, no edge-agreement search first");
+  app.add_option("--mbt-keep", mp.search.keep, "mbt: hypotheses of the coarse search tracked finely")->capture_default_str();
+  app.add_option("--mbt-min-agreement", mp.min_edge_agreement, "mbt: edge agreement below which the pose is LOST")->capture_default_str();
   std::string dump;
   app.add_option("--dump", dump, "write the images a detector missed in the working range to this folder");
   CLI11_PARSE(app, argc, argv);
@@ -313,6 +327,7 @@ int main(int argc, char** argv) {
     mp.model = hand_model;
     mp.config = hand_config;
     mp.features = mbt_features;
+    mp.coarse_search = !no_coarse;
     hand::MbtHandDetector mbt(mp);
     mbt.set_camera(info);
     std::mt19937 prng(seed + 1);
@@ -341,7 +356,7 @@ int main(int argc, char** argv) {
     struct Sample {
       std::map<std::string, std::vector<double>> err_mm, err_deg;
       std::map<std::string, int> detected, total;
-      std::vector<double> init_ms, track_ms, iterations;
+      std::vector<double> init_ms, track_ms, init_cpu_ms, track_cpu_ms, iterations, agreement_right, agreement_wrong;
       std::map<std::string, int> reasons;
     };
     std::map<std::string, Sample> by_case;
@@ -368,7 +383,9 @@ int main(int argc, char** argv) {
         mbt.reset();
         mbt.set_prediction(pred);
         const auto t0 = clk::now();
+        const double c0 = thread_cpu_ms();
         const tracked_pose_t m = mbt.process(gray, 0);
+        S.init_cpu_ms.push_back(thread_cpu_ms() - c0);
         S.init_ms.push_back(std::chrono::duration<double, std::milli>(clk::now() - t0).count());
         S.iterations.push_back(mbt.iterations());
         ++S.total[v.condition];
@@ -384,6 +401,8 @@ int main(int argc, char** argv) {
         ++S.detected[v.condition];
         ++S.detected["all"];
         const vpHomogeneousMatrix est = to_vp(m.pose);
+        // The edge agreement of a pose within 10 mm of the truth, and of one farther.
+        (translation_distance(est, truth) < 0.010 ? S.agreement_right : S.agreement_wrong).push_back(mbt.edge_agreement());
         for (const std::string& k : {v.condition, std::string("all")}) {
           S.err_mm[k].push_back(1000 * translation_distance(est, truth));
           S.err_deg[k].push_back(180 / M_PI * rotation_distance(est, truth));
@@ -392,7 +411,9 @@ int main(int argc, char** argv) {
         for (int r = 0; r < std::min(repeats, 5); ++r) {
           mbt.set_prediction(pred);
           const auto t1 = clk::now();
+          const double c1 = thread_cpu_ms();
           mbt.process(gray, 0);
+          S.track_cpu_ms.push_back(thread_cpu_ms() - c1);
           S.track_ms.push_back(std::chrono::duration<double, std::milli>(clk::now() - t1).count());
         }
       }
@@ -406,6 +427,8 @@ int main(int argc, char** argv) {
       j["orientation_error_deg"] = {{"median", rounded(percentile(S.err_deg["all"], 0.5), 3)},
                                     {"p95", rounded(percentile(S.err_deg["all"], 0.95), 3)}};
       j["from_prediction_ms"] = {{"median", rounded(percentile(S.init_ms, 0.5), 3)}, {"p99", rounded(percentile(S.init_ms, 0.99), 3)}};
+      j["from_prediction_cpu_ms"] = {{"median", rounded(percentile(S.init_cpu_ms, 0.5), 3)}, {"p99", rounded(percentile(S.init_cpu_ms, 0.99), 3)}};
+      j["tracking_cpu_ms"] = {{"median", rounded(percentile(S.track_cpu_ms, 0.5), 3)}, {"p99", rounded(percentile(S.track_cpu_ms, 0.99), 3)}};
       j["iterations_median"] = rounded(percentile(S.iterations, 0.5), 1);
       j["tracking_ms"] = {{"median", rounded(percentile(S.track_ms, 0.5), 3)}, {"p99", rounded(percentile(S.track_ms, 0.99), 3)}};
       for (const std::string& cond : conditions)
@@ -414,6 +437,9 @@ int main(int argc, char** argv) {
             {"detection_rate", rounded(S.total[cond] ? double(S.detected[cond]) / S.total[cond] : 0.0, 4)},
             {"position_error_mm_median", rounded(percentile(S.err_mm[cond], 0.5), 3)},
             {"orientation_error_deg_median", rounded(percentile(S.err_deg[cond], 0.5), 3)}};
+      j["edge_agreement_tracked"] = {
+          {"within_10mm", {{"n", S.agreement_right.size()}, {"p05", rounded(percentile(S.agreement_right, 0.05), 3)}, {"median", rounded(percentile(S.agreement_right, 0.5), 3)}}},
+          {"farther", {{"n", S.agreement_wrong.size()}, {"median", rounded(percentile(S.agreement_wrong, 0.5), 3)}, {"p95", rounded(percentile(S.agreement_wrong, 0.95), 3)}}}};
       j["lost_reasons"] = report::Json::object();
       for (const auto& [r, n] : S.reasons) j["lost_reasons"][r] = n;
       d["cases"][c.name] = j;

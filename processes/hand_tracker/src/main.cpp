@@ -3,9 +3,12 @@
 // started from the joints' prediction (ROBOT_STATE through the nominal model).
 // Online: CAMERA_BOTTOM + CAMERA_BOTTOM_INFO (+ ROBOT_STATE for mbt) in,
 // HAND_POSE out, only the newest image processed when frames queue up.
+// --detector fused: the roundels when all four are seen, the model-based
+// tracker otherwise, the two compared on the frames both give a pose.
 // Offline: --images or --video with --camera writes a CSV of per-frame
-// detections and poses (marker detectors only: mbt needs the joints).
+// detections and poses (marker detectors only: mbt and fused need the joints).
 #include <cstdio>
+#include <functional>
 #include <opencv2/imgproc.hpp>
 
 #include "vsgrasp/base/data_paths.hpp"
@@ -14,6 +17,7 @@
 #include "vsgrasp/camera/offline_frames.hpp"
 #include "vsgrasp/camera/tracked_pose_csv.hpp"
 #include "vsgrasp/files/config.hpp"
+#include "vsgrasp/hand_tracker/fused_hand_detector.hpp"
 #include "vsgrasp/hand_tracker/hand_pose_prediction.hpp"
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
 #include "vsgrasp/hand_tracker/mbt_hand_detector.hpp"
@@ -82,18 +86,21 @@ int run_offline(HandTracker& tracker, const std::string& images, const std::stri
   return 0;
 }
 
-// --detector mbt: the joints predict the hand, the hand's edges give its pose.
-int run_mbt(const CommonOptions& common, const MbtHandParams& params, const std::string& urdf, const std::string& images,
-            const std::string& video, const std::string& image_channel, const std::string& out_channel,
-            const std::string& robot_channel, int64_t max_gap_us) {
+// --detector mbt or fused: the joints predict the hand, the hand's edges
+// (and for fused the roundels) give its pose.
+template <class Detector>
+int run_predicted(const CommonOptions& common, const std::string& what, const std::function<std::unique_ptr<Detector>()>& make,
+                  const std::string& urdf, const std::string& images, const std::string& video, const std::string& image_channel,
+                  const std::string& out_channel, const std::string& robot_channel, int64_t max_gap_us,
+                  const std::function<void(const Detector&)>& summary) {
   if (!images.empty() || !video.empty()) {
-    log_error("--detector mbt needs the joint states (ROBOT_STATE) to predict the hand: online only");
+    log_error("--detector ", what, " needs the joint states (ROBOT_STATE) to predict the hand: online only");
     return 2;
   }
-  std::unique_ptr<MbtHandDetector> mbt;
+  std::unique_ptr<Detector> det;
   std::unique_ptr<HandPosePrediction> prediction;
   try {
-    mbt = std::make_unique<MbtHandDetector>(params);
+    det = make();
     prediction = std::make_unique<HandPosePrediction>(RobotModel::load(urdf));
   } catch (const std::exception& e) {
     log_error(e.what());
@@ -108,15 +115,17 @@ int run_mbt(const CommonOptions& common, const MbtHandParams& params, const std:
     std::string why;
     if (!prediction->add(js, &why) && ++refused_joints % 100 == 1) log_warn(robot_channel, " refused: ", why);
   });
-  log_info("detector mbt (", params.features, ", ", params.model, "), joints from ", robot_channel, ", LCM ", node->url());
+  log_info("detector ", what, ", joints from ", robot_channel, ", LCM ", node->url());
   const NewestImageStats st = run_newest_image_loop(
-      *node, image_channel, clock, [&](const camera_info_t& info) { mbt->set_camera(info); },
+      *node, image_channel, clock, [&](const camera_info_t& info) { det->set_camera(info); },
       [&](const image_t& img, int64_t recv_utime) {
-        if (const auto p = prediction->at(img.utime, max_gap_us)) mbt->set_prediction(*p);
-        else mbt->clear_prediction();
-        publish(mbt->process(img), img, recv_utime);
+        if (const auto p = prediction->at(img.utime, max_gap_us)) det->set_prediction(*p);
+        else det->clear_prediction();
+        publish(det->process(img), img, recv_utime);
+        if (publish.processed % 300 == 0) summary(*det);
       });
   log_info(publish.processed, " frames, ", publish.tracked, " tracked, ", st.skipped, " skipped as stale");
+  summary(*det);
   return 0;
 }
 
@@ -134,14 +143,22 @@ int main(int argc, char** argv) {
   mbt_params.model = models_dir() + "/hand.cao";
   mbt_params.config = models_dir() + "/hand.xml";
   double max_joint_gap_s = 0.1;
-  app.add_option("--detector", detector, "roundel, qr, dot2 (markers) or mbt (the hand's edges, no markers)")
-      ->check(CLI::IsMember({"roundel", "qr", "dot2", "mbt"}))
+  FusedHandParams fused_params;
+  bool no_coarse = false;
+  app.add_option("--detector", detector,
+                 "roundel, qr, dot2 (markers), mbt (the hand's edges, no markers) or fused (roundels when all four are seen, mbt otherwise)")
+      ->check(CLI::IsMember({"roundel", "qr", "dot2", "mbt", "fused"}))
       ->capture_default_str();
   app.add_option("--hand-model", mbt_params.model, "mbt: the hand's .cao (models/hand.cao)")->capture_default_str();
   app.add_option("--hand-config", mbt_params.config, "mbt: tracker settings (models/hand.xml)")->capture_default_str();
   app.add_option("--mbt-features", mbt_params.features, "mbt: edge or edge+klt")
       ->check(CLI::IsMember({"edge", "edge+klt"}))
       ->capture_default_str();
+  app.add_flag("--mbt-no-coarse", no_coarse, "mbt: start ViSP from the prediction alone (no edge-agreement search over its uncertainty)");
+  app.add_option("--mbt-min-agreement", mbt_params.min_edge_agreement, "mbt: edge agreement (0..1) below which the pose is LOST")
+      ->capture_default_str();
+  app.add_option("--fused-agree-m", fused_params.agree_m, "fused: roundel and mbt poses farther apart disagree (m)")->capture_default_str();
+  app.add_option("--fused-agree-deg", fused_params.agree_deg, "fused: ... or turned farther apart (deg)")->capture_default_str();
   app.add_option("--model", urdf, "mbt: the nominal robot model that predicts the hand from the joints")->capture_default_str();
   app.add_option("--robot-channel", robot_channel, "mbt: joint states")->capture_default_str();
   app.add_option("--max-joint-gap", max_joint_gap_s, "mbt: a joint reading farther than this from the image's time predicts nothing (s)")
@@ -156,8 +173,23 @@ int main(int argc, char** argv) {
   app.add_option("--image-channel", image_channel)->capture_default_str();
   app.add_option("--channel", out_channel, "output channel")->capture_default_str();
   if (const int rc = parse_command_line(app, argc, argv, common, "vsgrasp-hand-tracker"); rc >= 0) return rc;
-  if (detector == "mbt") return run_mbt(common, mbt_params, urdf, images, video, image_channel, out_channel, robot_channel,
-                                        static_cast<int64_t>(max_joint_gap_s * 1e6));
+  mbt_params.coarse_search = !no_coarse;
+  const auto max_gap_us = static_cast<int64_t>(max_joint_gap_s * 1e6);
+  if (detector == "mbt")
+    return run_predicted<MbtHandDetector>(
+        common, "mbt (" + mbt_params.features + ", " + mbt_params.model + ")",
+        [&] { return std::make_unique<MbtHandDetector>(mbt_params); }, urdf, images, video, image_channel, out_channel, robot_channel,
+        max_gap_us, [](const MbtHandDetector&) {});
+  params.detector = "roundel";
+  if (detector == "fused")
+    return run_predicted<FusedHandDetector>(
+        common, "fused (roundels, else mbt " + mbt_params.features + ")",
+        [&] { return std::make_unique<FusedHandDetector>(load_hand_plate_layout(plate), params, mbt_params, fused_params); }, urdf,
+        images, video, image_channel, out_channel, robot_channel, max_gap_us, [](const FusedHandDetector& f) {
+          const auto& c = f.counts();
+          log_info("fused: ", c.by_roundel, " frames by the roundels, ", c.by_mbt, " by mbt, ", c.lost, " lost; ", c.compared,
+                   " compared, ", c.disagreed, " disagreed (worst ", c.worst_m * 1000, " mm, ", c.worst_deg, " deg)");
+        });
   params.detector = detector;
 
   std::unique_ptr<HandTracker> tracker;

@@ -23,50 +23,22 @@ void readable(const std::string& path, const char* what) {
   std::ifstream f(path);
   if (!f) throw MbtHandError(path + ": cannot read the " + what);
 }
-// The .cao's highest face turned up (+z): the back of the hand.
-std::vector<std::array<double, 3>> back_face_of(const std::string& cao) {
-  std::ifstream f(cao);
-  std::vector<std::string> tokens;
-  for (std::string line; std::getline(f, line);) {
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    std::istringstream ls(line);
-    for (std::string t; ls >> t;) tokens.push_back(t);
-  }
-  std::size_t i = 0;
-  auto next = [&]() -> double {
-    if (i >= tokens.size()) throw MbtHandError(cao + ": the model ends early");
-    return std::stod(tokens[i++]);
-  };
-  if (i < tokens.size() && tokens[i] == "V1") ++i;
-  std::vector<std::array<double, 3>> pts(static_cast<std::size_t>(next()));
-  for (auto& p : pts) p = {next(), next(), next()};
-  const int lines = static_cast<int>(next());
-  for (int k = 0; k < 2 * lines; ++k) next();
-  const int line_faces = static_cast<int>(next());
-  for (int k = 0; k < line_faces; ++k) {
-    const int n = static_cast<int>(next());
-    for (int j = 0; j < n; ++j) next();
-  }
-  const int faces = static_cast<int>(next());
+// The model's highest face turned up (+z): the back of the hand.
+std::vector<std::array<double, 3>> back_face_of(const HandEdgeModel& m, const std::string& cao) {
   std::vector<std::array<double, 3>> best;
   double best_z = -1e9;
-  for (int k = 0; k < faces; ++k) {
-    const int n = static_cast<int>(next());
-    std::vector<std::array<double, 3>> f3;
-    for (int j = 0; j < n; ++j) {
-      const auto idx = static_cast<std::size_t>(next());
-      if (idx >= pts.size()) throw MbtHandError(cao + ": a face names point " + std::to_string(idx));
-      f3.push_back(pts[idx]);
-    }
-    if (n < 3) continue;
-    const Eigen::Vector3d p0(f3[0][0], f3[0][1], f3[0][2]), p1(f3[1][0], f3[1][1], f3[1][2]), p2(f3[2][0], f3[2][1], f3[2][2]);
-    const Eigen::Vector3d nrm = (p1 - p0).cross(p2 - p1).normalized();
+  for (const auto& q : m.faces) {
+    if (q.size() < 3) continue;
+    std::vector<Eigen::Vector3d> f3;
+    for (int k : q) f3.emplace_back(m.points[static_cast<std::size_t>(k)].x, m.points[static_cast<std::size_t>(k)].y,
+                                    m.points[static_cast<std::size_t>(k)].z);
+    const Eigen::Vector3d nrm = (f3[1] - f3[0]).cross(f3[2] - f3[1]).normalized();
     double z = 0;
-    for (const auto& p : f3) z += p[2] / n;
+    for (const auto& p : f3) z += p.z() / static_cast<double>(f3.size());
     if (nrm.z() > 0.9 && z > best_z) {
       best_z = z;
-      best = f3;
+      best.clear();
+      for (const auto& p : f3) best.push_back({p.x(), p.y(), p.z()});
     }
   }
   if (best.empty()) throw MbtHandError(cao + ": no face turned to +z (the back of the hand)");
@@ -100,7 +72,13 @@ MbtHandDetector::MbtHandDetector(const MbtHandParams& params) : params_(params) 
   } catch (const vpException& e) {
     throw MbtHandError(params_.config + " / " + params_.model + ": ViSP refused them: " + e.getStringMessage());
   }
-  back_ = back_face_of(params_.model);
+  try {
+    HandEdgeModel edges = load_hand_edge_model(params_.model);
+    back_ = back_face_of(edges, params_.model);
+    search_ = std::make_unique<HandEdgeSearch>(std::move(edges), params_.search);
+  } catch (const HandEdgeModelError& e) {
+    throw MbtHandError(e.what());
+  }
   tracker_->setDisplayFeatures(false);
   tracker_->setProjectionErrorComputation(true);
   tracker_->setScanLineVisibilityTest(params_.scanline_visibility);
@@ -122,6 +100,7 @@ void MbtHandDetector::set_camera(const camera_info_t& info) {
   for (double d : info.distortion) distorted = distorted || d != 0;
   if (distorted) cv::initUndistortRectifyMap(K, D, cv::Mat(), K, cv::Size(info.width, info.height), CV_16SC2, map1_, map2_);
   have_camera_ = true;
+  visp_started_ = false;
   reset();
 }
 
@@ -130,9 +109,14 @@ void MbtHandDetector::undistort(const cv::Mat& gray) {
   if (!map1_.empty()) cv::remap(gray, u, map1_, map2_, cv::INTER_LINEAR);
   else u = gray;
   vpImageConvert::convert(u, I_);
+  undistorted_ = u;
 }
 
 void MbtHandDetector::reset() { last_.reset(); }
+
+void MbtHandDetector::seed(const vpHomogeneousMatrix& cMh, const std::optional<HandPrediction>& prediction) {
+  last_ = Last{cMh, prediction};
+}
 
 std::string MbtHandDetector::back_of_hand_check() const {
   std::vector<cv::Point2f> poly;
@@ -246,74 +230,128 @@ tracked_pose_t MbtHandDetector::process(const cv::Mat& gray, int64_t utime) {
     reset();
     return done(make(utime, tracked_pose_t::STATUS_LOST, "the predicted hand is not in front of the camera"));
   }
-  vpMe me = tracker_->getMovingEdge();
   // ViSP prints its degenerate cases ("the image of the straight line is a
   // point") on std::cout: stdout belongs to the caller.
   struct QuietCout {
     std::streambuf* saved = std::cout.rdbuf(nullptr);
     ~QuietCout() { std::cout.rdbuf(saved); }
   } quiet;
-  try {
-    if (recover) {
-      // A wider search from the prediction, the same image again until the pose settles.
-      me.setRange(static_cast<unsigned>(std::max(me_range_, params_.init_range_px)));
-      tracker_->setMovingEdge(me);
-      tracker_->initFromPose(I_, start);
-      vpHomogeneousMatrix before = start;
-      for (int i = 0; i < params_.init_iterations; ++i) {
-        tracker_->track(I_);
-        ++iterations_;
-        tracker_->getPose(cMh_);
-        const double moved = translation_distance(before, cMh_);
-        before = cMh_;
-        if (moved < params_.init_converged_m) break;
-        tracker_->setPose(I_, cMh_);
-      }
-      me.setRange(static_cast<unsigned>(me_range_));
-      tracker_->setMovingEdge(me);
-      // One pass at the tracking range, from the settled pose.
-      tracker_->setPose(I_, cMh_);
-      tracker_->track(I_);
-      ++iterations_;
-    } else {
-      tracker_->setPose(I_, start);
-      tracker_->track(I_);
-      ++iterations_;
+  search_->set_image(undistorted_, cam_);
+  hypotheses_ = 0;
+  std::vector<vpHomogeneousMatrix> starts;
+  if (recover && params_.coarse_search) {
+    for (const auto& h : search_->search(start)) starts.push_back(h.cMh);
+  }
+  if (starts.empty()) starts.push_back(start);
+  // Each start tracked; the healthy result with the best edge agreement is kept.
+  struct Result {
+    vpHomogeneousMatrix cMh;
+    unsigned edge, klt;
+    double pe, agreement;
+    std::string why;
+  };
+  std::optional<Result> best, first;
+  int iterations = 0;
+  for (const vpHomogeneousMatrix& s0 : starts) {
+    ++hypotheses_;
+    Result r;
+    try {
+      fine(s0, recover);
+      r = {cMh_, edge_, klt_, projection_error_, search_->score(cMh_), health(recover, pred)};
+    } catch (const vpException& e) {
+      r = {s0, 0, 0, 0, 0, std::string("tracking failed: ") + e.getStringMessage()};
     }
-    tracker_->getPose(cMh_);
-  } catch (const vpException& e) {
+    iterations += iterations_;
+    if (!first) first = r;
+    if (r.why.empty() && (!best || r.agreement > best->agreement)) best = r;
+  }
+  iterations_ = iterations;
+  const Result& r = best ? *best : *first;
+  cMh_ = r.cMh;
+  edge_ = r.edge;
+  klt_ = r.klt;
+  projection_error_ = r.pe;
+  edge_agreement_ = r.agreement;
+  if (!r.why.empty()) {
+    reset();
+    return done(make(utime, tracked_pose_t::STATUS_LOST, r.why + (hypotheses_ > 1 ? " (best of " + std::to_string(hypotheses_) + " hypotheses)" : "")));
+  }
+  // Leave ViSP at the kept pose for the next frame.
+  if (hypotheses_ > 1) tracker_->setPose(I_, cMh_);
+  last_ = Last{cMh_, pred};
+  return done(make(utime, tracked_pose_t::STATUS_TRACKING, ""));
+}
+
+void MbtHandDetector::fine(const vpHomogeneousMatrix& start, bool recover) {
+  iterations_ = 0;
+  vpMe me = tracker_->getMovingEdge();
+  struct RestoreRange {
+    vpMbGenericTracker& t;
+    int range;
+    ~RestoreRange() {
+      vpMe m = t.getMovingEdge();
+      m.setRange(static_cast<unsigned>(range));
+      t.setMovingEdge(m);
+    }
+  } restore{*tracker_, me_range_};
+  if (recover) {
+    // A wider search from the start, the same image again until the pose settles.
+    me.setRange(static_cast<unsigned>(std::max(me_range_, params_.init_range_px)));
+    tracker_->setMovingEdge(me);
+    tracker_->initFromPose(I_, start);
+    visp_started_ = true;
+    vpHomogeneousMatrix before = start;
+    for (int i = 0; i < params_.init_iterations; ++i) {
+      tracker_->track(I_);
+      ++iterations_;
+      tracker_->getPose(cMh_);
+      const double moved = translation_distance(before, cMh_);
+      before = cMh_;
+      if (moved < params_.init_converged_m) break;
+      tracker_->setPose(I_, cMh_);
+    }
     me.setRange(static_cast<unsigned>(me_range_));
     tracker_->setMovingEdge(me);
-    reset();
-    return done(make(utime, tracked_pose_t::STATUS_LOST, std::string("tracking failed: ") + e.getStringMessage()));
+    // One pass at the tracking range, from the settled pose.
+    tracker_->setPose(I_, cMh_);
+    tracker_->track(I_);
+    ++iterations_;
+  } else {
+    if (visp_started_) {
+      tracker_->setPose(I_, start);
+    } else {
+      tracker_->initFromPose(I_, start);  // seeded before ViSP ever started
+      visp_started_ = true;
+    }
+    tracker_->track(I_);
+    ++iterations_;
   }
+  tracker_->getPose(cMh_);
   edge_ = tracker_->getNbFeaturesEdge();
   klt_ = params_.features == "edge+klt" ? tracker_->getNbFeaturesKlt() : 0;
   projection_error_ = tracker_->getProjectionError();
+}
+
+std::string MbtHandDetector::health(bool recover, const std::optional<HandPrediction>& pred) {
   const int features = static_cast<int>(edge_ + klt_);
   const double max_pe = recover ? params_.max_init_projection_error_deg : params_.max_projection_error_deg;
-  std::string why;
-  if (!std::isfinite(cMh_[0][3]) || !std::isfinite(cMh_[1][3]) || !(cMh_[2][3] > 0))
-    why = "pose is not in front of the camera";
-  else if (features < params_.min_features)
-    why = std::to_string(features) + " edge and KLT features, fewer than " + std::to_string(params_.min_features);
-  else if (projection_error_ > max_pe)
-    why = "projection error " + fixed(projection_error_, 1) + " deg above " + fixed(max_pe, 1) + (recover ? " (from the prediction)" : "");
-  else if (const std::string b = back_of_hand_check(); !b.empty())
-    why = b;
-  else if (pred) {
+  if (!std::isfinite(cMh_[0][3]) || !std::isfinite(cMh_[1][3]) || !(cMh_[2][3] > 0)) return "pose is not in front of the camera";
+  if (features < params_.min_features)
+    return std::to_string(features) + " edge and KLT features, fewer than " + std::to_string(params_.min_features);
+  if (projection_error_ > max_pe)
+    return "projection error " + fixed(projection_error_, 1) + " deg above " + fixed(max_pe, 1) + (recover ? " (from the prediction)" : "");
+  if (const double a = search_->score(cMh_); a < params_.min_edge_agreement)
+    return "edge agreement " + fixed(a, 2) + " below " + fixed(params_.min_edge_agreement, 2) + " (the model's edges are not on the image's)";
+  if (params_.back_check)
+    if (std::string b = back_of_hand_check(); !b.empty()) return b;
+  if (pred) {
     const vpHomogeneousMatrix p = pred->cMh();
     const double dt = translation_distance(p, cMh_), dr = rotation_distance(p, cMh_);
     if (dt > params_.max_prediction_error_m || dr > params_.max_prediction_error_deg * M_PI / 180)
-      why = "pose " + fixed(dt * 1000, 0) + " mm, " + fixed(dr * 180 / M_PI, 1) + " deg from the joints' prediction (at most " +
-            fixed(params_.max_prediction_error_m * 1000, 0) + " mm, " + fixed(params_.max_prediction_error_deg, 0) + " deg)";
+      return "pose " + fixed(dt * 1000, 0) + " mm, " + fixed(dr * 180 / M_PI, 1) + " deg from the joints' prediction (at most " +
+             fixed(params_.max_prediction_error_m * 1000, 0) + " mm, " + fixed(params_.max_prediction_error_deg, 0) + " deg)";
   }
-  if (!why.empty()) {
-    reset();
-    return done(make(utime, tracked_pose_t::STATUS_LOST, why));
-  }
-  last_ = Last{cMh_, pred};
-  return done(make(utime, tracked_pose_t::STATUS_TRACKING, ""));
+  return "";
 }
 
 }  // namespace vsgrasp::hand

@@ -9,11 +9,15 @@ namespace vsgrasp::object {
 bool attach_far_fix(tracked_pose_t& m, const DetectReport& report) {
   if (m.status != tracked_pose_t::STATUS_INITIALISING || m.reason != "looking for the object" || !report.far) return false;
   m.pose = to_pose(*report.far);
-  m.detector = kFarFixDetector;
-  m.nfeatures = report.far_inliers;
+  const bool texture = report.far_source == "texture";
+  m.detector = texture ? kFarTextureDetector : kFarFixDetector;
+  m.nfeatures = texture ? 0 : report.far_inliers;
   char buf[96];
-  std::snprintf(buf, sizeof buf, "far fix: %d keypoints, %.2f m", report.far_inliers,
-                report.far->getTranslationVector().frobeniusNorm());
+  if (texture)
+    std::snprintf(buf, sizeof buf, "far fix: texture, %.2f m", report.far->getTranslationVector().frobeniusNorm());
+  else
+    std::snprintf(buf, sizeof buf, "far fix: %d keypoints, %.2f m", report.far_inliers,
+                  report.far->getTranslationVector().frobeniusNorm());
   m.reason = buf;
   return true;
 }

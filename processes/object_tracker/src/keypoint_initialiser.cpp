@@ -44,6 +44,9 @@ void KeypointInitialiser::cache_reference() {
     model_min_ = cv::Point3f(std::min(model_min_.x, p.x), std::min(model_min_.y, p.y), std::min(model_min_.z, p.z));
     model_max_ = cv::Point3f(std::max(model_max_.x, p.x), std::max(model_max_.y, p.y), std::max(model_max_.z, p.z));
   }
+  // The texture search's window: the model's upright silhouette.
+  params_.texture.object_width = std::max(model_max_.x - model_min_.x, model_max_.y - model_min_.y);
+  params_.texture.object_height = model_max_.z - model_min_.z;
 }
 
 void KeypointInitialiser::load(const std::string& path) {
@@ -210,7 +213,25 @@ void KeypointInitialiser::far_pass(const cv::Mat& J, const cv::Mat& K, const vpC
     return;
   report_.far = f->cMo;
   report_.far_inliers = static_cast<int>(f->inliers.size());
+  report_.far_source = "keypoints";
 }
+
+namespace {
+// The far fix of a texture candidate: the ray through its centre, at the range
+// its height gives (the box's height over the window's, in focal lengths),
+// the box upright (its z axis up the image: Pepper's camera does not roll).
+vpHomogeneousMatrix texture_fix(const FarTextureCandidate& k, const vpCameraParameters& cam, double object_height) {
+  const double z = cam.get_py() * object_height / std::max(1.0, k.box.height);
+  vpHomogeneousMatrix cMo;
+  const double R[3][3] = {{1, 0, 0}, {0, 0, -1}, {0, 1, 0}};  // columns: x_o = x_c, y_o = z_c, z_o = -y_c
+  for (unsigned r = 0; r < 3; ++r)
+    for (unsigned c = 0; c < 3; ++c) cMo[r][c] = R[r][c];
+  cMo[0][3] = z * (k.centre.x - cam.get_u0()) / cam.get_px();
+  cMo[1][3] = z * (k.centre.y - cam.get_v0()) / cam.get_py();
+  cMo[2][3] = z;
+  return cMo;
+}
+}  // namespace
 
 std::optional<vpHomogeneousMatrix> KeypointInitialiser::detect(const vpImage<unsigned char>& I, const vpCameraParameters& cam) {
   report_ = DetectReport{};
@@ -241,14 +262,30 @@ std::optional<vpHomogeneousMatrix> KeypointInitialiser::detect(const vpImage<uns
   std::optional<Candidate> best = solve(kps, matches, K, params_.ransac_reprojection_px, params_.min_inliers);
   if (accept(best, 1)) return best->cMo;
   if (params_.windows == 0) return std::nullopt;
-  if (matches.empty()) {
-    if (params_.far_min_inliers > 0 && params_.far_upscale > 1) far_pass(J, K, cam);
-    return std::nullopt;
+
+  // The windows to search: the texture search's candidates first (the box
+  // from afar, where pass 1 has too few matches to vote), then those where
+  // pass 1's matches crowd.
+  struct Search {
+    cv::Rect r;
+    double upscale;
+  };
+  std::vector<Search> searches;
+  const cv::Rect image(0, 0, J.cols, J.rows);
+  if (params_.far_texture) {
+    report_.texture = find_far_texture(gray, params_.texture, params_.texture_windows);
+    for (const FarTextureCandidate& k : report_.texture) {
+      const int side = std::max(params_.window_px, static_cast<int>(std::lround(1.6 * k.box.height)));
+      const cv::Rect r = cv::Rect(static_cast<int>(std::lround(k.centre.x)) - side / 2, static_cast<int>(std::lround(k.centre.y)) - side / 2,
+                                  side, side) & image;
+      searches.push_back({r, std::clamp(static_cast<double>(params_.texture_window_max_px) / side, 1.0, params_.window_upscale)});
+    }
   }
 
   // Pass 2: the windows where pass 1's matches crowd, on a grid of half a
   // window; a window's votes are those of its 2 x 2 cells.
   const int cell = params_.window_px / 2;
+  // (no votes without matches: then the loop below chooses nothing)
   const int gw = (J.cols + cell - 1) / cell, gh = (J.rows + cell - 1) / cell;
   cv::Mat votes = cv::Mat::zeros(gh, gw, CV_32S);
   for (const cv::DMatch& m : matches) {
@@ -275,22 +312,27 @@ std::optional<vpHomogeneousMatrix> KeypointInitialiser::detect(const vpImage<uns
     for (const Window& c : chosen) overlaps = overlaps || (std::abs(c.gx - w.gx) < 2 && std::abs(c.gy - w.gy) < 2);
     if (!overlaps) chosen.push_back(w);
   }
-  best.reset();
   for (const Window& w : chosen) {
     // The window, widened by a quarter on each side so that a box on a cell
-    // border is whole in it.
+    // border is whole in it; skipped if a texture window holds its centre.
     const int margin = params_.window_px / 4;
     const cv::Rect r = cv::Rect(w.gx * cell - margin, w.gy * cell - margin, params_.window_px + 2 * margin,
-                                params_.window_px + 2 * margin) &
-                       cv::Rect(0, 0, J.cols, J.rows);
+                                params_.window_px + 2 * margin) & image;
+    bool covered = false;
+    for (const Search& t : searches) covered = covered || t.r.contains((r.tl() + r.br()) / 2);
+    if (!covered) searches.push_back({r, params_.window_upscale});
+  }
+  best.reset();
+  for (const Search& w : searches) {
+    const cv::Rect& r = w.r;
     if (r.width < 16 || r.height < 16) continue;
     ++report_.windows_searched;
     cv::Mat up;
-    cv::resize(J(r), up, cv::Size(), params_.window_upscale, params_.window_upscale, cv::INTER_CUBIC);
+    cv::resize(J(r), up, cv::Size(), w.upscale, w.upscale, cv::INTER_CUBIC);
     std::vector<cv::KeyPoint> wk;
     cv::Mat wd;
     features(up, wk, wd);
-    const float s = static_cast<float>(1.0 / params_.window_upscale);
+    const float s = static_cast<float>(1.0 / w.upscale);
     for (cv::KeyPoint& k : wk) {
       k.pt = cv::Point2f(k.pt.x * s + static_cast<float>(r.x), k.pt.y * s + static_cast<float>(r.y));
       k.size *= s;
@@ -305,15 +347,21 @@ std::optional<vpHomogeneousMatrix> KeypointInitialiser::detect(const vpImage<uns
           implausible(f->cMo, cam, f->inliers).empty()) {
         report_.far = f->cMo;
         report_.far_inliers = static_cast<int>(f->inliers.size());
+        report_.far_source = "keypoints";
       }
     }
     if (!c || (best && c->inliers.size() <= best->inliers.size())) continue;
     if (accept(c, 2)) best = c;
   }
+  if (!best && !report_.far && !report_.texture.empty()) {
+    report_.far = texture_fix(report_.texture[0], cam, params_.texture.object_height);
+    report_.far_source = "texture";
+  }
   if (!best && !report_.far && params_.far_min_inliers > 0 && params_.far_upscale > 1) far_pass(J, K, cam);
   if (!best) return std::nullopt;
   report_.far.reset();
   report_.far_inliers = 0;
+  report_.far_source.clear();
   report_.pass = 2;
   report_.matches = best->matches;
   report_.inliers = static_cast<int>(best->inliers.size());

@@ -62,6 +62,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-projection-error", params.max_projection_error_deg, "LOST above this projection error (deg)")->capture_default_str();
   app.add_option("--min-features", params.min_features, "LOST below this many features")->capture_default_str();
+  app.add_option("--refresh-frames", params.refresh_frames,
+                 "seed the features again from the tracked pose every N TRACKING frames (0: never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--init-pose", init_pose, "initial pose, ViSP .pos (tx ty tz thetaux thetauy thetauz)");
   std::string init_click;
   app.add_option("--init-click", init_click, "manual initialisation: click the points of this .init file (needs a display)");
@@ -96,6 +100,10 @@ int main(int argc, char** argv) {
                  "LOST (occluded by the hand) below this fraction of the box outside the hand")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  bool occlusion_core = false;
+  app.add_flag("--occlusion-core,!--no-occlusion-core", occlusion_core,
+               "judge the box occluded (--min-visible) by the hand's shapes without the margin (the margin only keeps "
+               "features out)");
   app.add_option("--mask-range", mask_range, "m: the hand mask only with the hand this near the tracked box")
       ->capture_default_str();
   app.add_option("--hand-channel", hand_channel)->capture_default_str();
@@ -245,7 +253,11 @@ int main(int argc, char** argv) {
                             translation_distance(h->cMh, tracker->pose()) <= mask_range;
           if (h && near) {
             const camera_info_t& info = tracker->camera();
-            tracker->set_hand_mask(silhouette->mask(h->cMh, tracker->pinhole(), info.width, info.height, h->margin_m, margin_px));
+            cv::Mat around = silhouette->mask(h->cMh, tracker->pinhole(), info.width, info.height, h->margin_m, margin_px);
+            if (occlusion_core)
+              tracker->set_hand_mask(around, silhouette->mask(h->cMh, tracker->pinhole(), info.width, info.height, 0.0));
+            else
+              tracker->set_hand_mask(around);
           }
           m = tracker->process(frame);
         } else {

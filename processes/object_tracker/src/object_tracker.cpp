@@ -153,8 +153,11 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
   // edges and KLT points drop what falls inside the hand (vpMeTracker::track,
   // vpMbtDistanceKltPoints), and none are seeded there.
   const cv::Mat hand = std::move(hand_);
+  const cv::Mat core = std::move(hand_core_);
   hand_ = cv::Mat();
+  hand_core_ = cv::Mat();
   last_masked_ = !hand.empty() && hand.type() == CV_8UC1 && hand.cols == gray.cols && hand.rows == gray.rows;
+  const bool have_core = last_masked_ && !core.empty() && core.type() == CV_8UC1 && core.size() == hand.size();
   visible_fraction_ = 1.0;
   if (last_masked_)
     for (int r = 0; r < hand.rows; ++r) {
@@ -198,7 +201,7 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
     return done(make(utime, tracked_pose_t::STATUS_LOST, "occluded by the hand: " + why));
   };
   if (last_masked_ && !reinit) {
-    visible_fraction_ = visible_fraction(cMo_, cam_, bbox_min_, bbox_max_, hand);
+    visible_fraction_ = visible_fraction(cMo_, cam_, bbox_min_, bbox_max_, have_core ? core : hand);
     if (visible_fraction_ < params_.min_visible_fraction)
       return occluded(std::to_string(static_cast<int>(std::lround(100 * visible_fraction_))) +
                       "% of the box outside its silhouette");
@@ -208,6 +211,7 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
     // KLT points' last image is old), outside the mask.
     tracker_->initFromPose(I_, cMo_);
     reseed_ = false;
+    since_seed_ = 0;
   }
   try {
     tracker_->track(I_);
@@ -243,6 +247,13 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
     return done(make(utime, tracked_pose_t::STATUS_LOST, why));
   }
   last_ = Last{cMo_, utime};
+  if (reinit) since_seed_ = 0;
+  else if (params_.refresh_frames > 0 && ++since_seed_ >= params_.refresh_frames) {
+    // For the next frame: the KLT points and moving-edge sites again from
+    // this pose, on this image, outside this image's hand mask.
+    tracker_->initFromPose(I_, cMo_);
+    since_seed_ = 0;
+  }
   // A fresh (re)initialisation is only believed once the next frame has
   // tracked on from it within the jump bounds: a wrong keypoint pose rarely
   // survives that, and is never published as TRACKING.

@@ -84,6 +84,7 @@ void ServoConfig::validate() const {
   pos(follow_retreat_height, "follow_retreat_height");
   pos(follow_retreat_time, "follow_retreat_time");
   pos(follow_retreat_carry_tolerance, "follow_retreat_carry_tolerance");
+  pos(follow_redescent_error, "follow_redescent_error");
   if (follow_max_reapproaches < 0) throw std::invalid_argument("follow_max_reapproaches must be >= 0");
   pos(avoidance.e0, "avoidance_e0");
   pos(avoidance.min_projection, "avoidance_min_projection");
@@ -179,7 +180,8 @@ ServoConfig load_servo_config(const std::string& path, ServoConfig c) {
       {"follow_reach_check_distance", dbl(c.follow_reach_check_distance)},
       {"follow_max_reapproaches", integer(c.follow_max_reapproaches)},
       {"follow_retreat_height", dbl(c.follow_retreat_height)}, {"follow_retreat_time", dbl(c.follow_retreat_time)},
-      {"follow_retreat_carry_tolerance", dbl(c.follow_retreat_carry_tolerance)}, {"avoidance_rho", dbl(c.avoidance.rho)},
+      {"follow_retreat_carry_tolerance", dbl(c.follow_retreat_carry_tolerance)},
+      {"follow_redescent_error", dbl(c.follow_redescent_error)}, {"avoidance_rho", dbl(c.avoidance.rho)},
       {"avoidance_rho1", dbl(c.avoidance.rho1)}, {"avoidance_lambda_tune", dbl(c.avoidance.lambda_tune)}, {"avoidance_e0", dbl(c.avoidance.e0)},
       {"avoidance_min_projection", dbl(c.avoidance.min_projection)},
       {"arm_max_speed", dbl(c.arm_max_speed)}, {"approach_tolerance", dbl(c.approach_tolerance)},

@@ -68,7 +68,7 @@ std::string accept_tracked_pose(const tracked_pose_t& m, const char* child, cons
   p->reason = m.reason;
   p->M = m.status == tracked_pose_t::STATUS_TRACKING ? to_vp(m.pose) : vpHomogeneousMatrix();
   p->far.reset();
-  if (m.status == tracked_pose_t::STATUS_INITIALISING && m.detector == "far-keypoints" && is_valid_pose(m.pose) &&
+  if (m.status == tracked_pose_t::STATUS_INITIALISING && (m.detector == "far-keypoints" || m.detector == "far-texture") && is_valid_pose(m.pose) &&
       m.pose.translation[2] > 0.05 && m.pose.translation[2] < 5.0)
     p->far = to_vp(m.pose);
   return "";

@@ -35,6 +35,26 @@ BasePbvsOptions base_options(const ServoConfig& c) {
   return o;
 }
 int64_t to_us(double s) { return static_cast<int64_t>(s * 1e6); }
+// A resume from HOLD: the held stage's clocks skip the time in HOLD, as its
+// time-out does. The robot stood still in HOLD, so "no progress since" must
+// not count that time: a descent held for 0.5 s would otherwise read as a
+// hand resting on the box's top (contact_time) at its first cycle back, and
+// close above it.
+void discount_hold(StageScratch& scratch, int64_t held_us) {
+  auto shift = [held_us](int64_t& t) {
+    if (t != 0) t += held_us;
+  };
+  if (auto* p = std::get_if<ArmPrepareScratch>(&scratch)) {
+    shift(p->progress_utime);
+    shift(p->hand_wait_since);
+  } else if (auto* a = std::get_if<ArmServoScratch>(&scratch)) {
+    shift(a->descent_since);
+    shift(a->progress_utime);
+    shift(a->contact_since);
+  } else if (auto* l = std::get_if<LiftScratch>(&scratch)) {
+    shift(l->top_since);
+  }
+}
 }  // namespace
 
 ServoStateMachine::ServoStateMachine(std::shared_ptr<const RobotModel> model, ServoConfig config,
@@ -210,6 +230,7 @@ void ServoStateMachine::guard(int64_t now) {
       return;
     case A::Resume: {
       const int64_t entry = s_.hold.resume_entry + (now - s_.hold.since);
+      discount_hold(s_.scratch, now - s_.hold.since);
       transition(s_.hold.resume, g.reason, now, true);
       s_.entry = entry;  // time in HOLD does not count against the state's time-out
       return;
@@ -224,10 +245,24 @@ void ServoStateMachine::guard(int64_t now) {
 
 void ServoStateMachine::follow(int64_t now) {
   const State held = s_.state == S::STATE_HOLD ? s_.hold.resume : s_.state;
-  if (!s_.run.plan || !stages::follows_object(config_, held, s_.phase())) return;
   const stages::StageContext ctx{config_, kin_, *offset_, s_.inputs, now, s_.time_in_state(now)};
+  if (stages::gates_base_approach(config_, held))
+    if (auto* b = std::get_if<BaseApproachScratch>(&s_.scratch)) stages::gate_base_object(ctx, *b, s_.run.follow);
+  if (!s_.run.plan || !stages::follows_object(config_, held, s_.phase())) return;
   const std::optional<stages::Transition> next = stages::follow_object(ctx, *s_.run.plan, s_.run.follow);
-  if (!next) return;
+  if (!next) {
+    // The box moved under the descending hand: the last cycle's error across
+    // the approach axis, on the followed pose, beyond follow_redescent_error.
+    // The descent starts again from above (Approach), its scratch afresh, so
+    // that the hand lifts off the box rather than dragging it at its top.
+    if (s_.state == S::STATE_ARM_SERVO && s_.phase() != Phase::Approach &&
+        s_.task.error.head<2>().norm() > config_.follow_redescent_error) {
+      ++s_.run.follow.redescents;
+      s_.scratch = enter_stage(S::STATE_ARM_SERVO, config_.mode, now, 0.0);
+      s_.converged_cycles = 0;
+    }
+    return;
+  }
   if (next->to == S::STATE_FAILED) return fail(next->reason, now);
   s_.run.plan.reset();  // planned afresh by ARM_PREPARE after stage 1
   // The hand up from over the box before the base moves (stages/follow.hpp).
@@ -241,7 +276,8 @@ void ServoStateMachine::count_follow(const ServoCommands& c, int64_t now) {
   if (config_.mode != ServoMode::Pbvs) return;
   FollowCounts& n = s_.run.follow;
   const bool contradicted = s_.run.plan && s_.run.plan->follow.contradicted();
-  if (s_.state == S::STATE_HOLD && contradicted && s_.hold.resume == S::STATE_ARM_SERVO && !config_.latch_object)
+  if (s_.state == S::STATE_HOLD && !config_.latch_object &&
+      !stages::follow_contradiction(s_, config_, s_.hold.resume).empty())
     ++n.held_cycles;
   // The states whose commands are computed from the live object pose.
   const bool bad_pose = !pose_problem(s_.inputs.object, "object", now, config_.stale_bound).empty();

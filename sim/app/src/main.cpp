@@ -11,8 +11,10 @@
 #include <ctime>
 #include <functional>
 #include <iostream>
+#include <mutex>
 #include <numeric>
 #include <opencv2/highgui.hpp>
+#include <opencv2/imgproc.hpp>
 #include <thread>
 
 #include "vsgrasp/base/data_paths.hpp"
@@ -24,6 +26,7 @@
 #include "vsgrasp/report/figures.hpp"
 #include "vsgrasp/report/json_report.hpp"
 #include "vsgrasp/sim_app/simulator.hpp"
+#include "vsgrasp/sim_render/camera_effects.hpp"
 #include "vsgrasp/vision/image_convert.hpp"
 
 using namespace vsgrasp;
@@ -52,6 +55,24 @@ double process_cpu_ms() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+// CPU time of the calling thread, ms.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+int64_t wall_utime_now() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// The simulator's capture stamp (image metadata "capture_wall_utime"), 0 without one.
+int64_t capture_stamp(const image_t& img) {
+  for (const auto& m : img.metadata)
+    if (m.key == "capture_wall_utime") return std::atoll(std::string(m.value.begin(), m.value.end()).c_str());
+  return 0;
 }
 
 // Runs the benchmark of the issue: physics steps/s, render ms, lockstep RTF.
@@ -96,14 +117,58 @@ int run_bench(const SimulatorOptions& base_opts, const std::string& url, int fra
     pinhole_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     render_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
   }
+  // The camera stage after the GL read-back, one step at a time (CPU of this
+  // thread, ms): luma of the RGBA read-back, lens, sensor, image message, LCM encode.
+  std::vector<double> luma_cpu, lens_cpu, sensor_cpu, message_cpu, encode_cpu;
+  {
+    const cv::Mat pinhole = sim.renderer()->render_pinhole(sim.world());
+    cv::Mat rgba, gray_pinhole;
+    cv::cvtColor(pinhole, rgba, cv::COLOR_BGR2RGBA);
+    const LensDistortion lens(opts.camera_spec.pinhole, opts.camera_spec.distortion);
+    SensorNoise noise;
+    cv::RNG noise_rng(2);
+    std::vector<uint8_t> buffer;
+    for (int i = 0; i < 100; ++i) {
+      double c = thread_cpu_ms();
+      auto lap = [&](std::vector<double>& into) {
+        const double now = thread_cpu_ms();
+        into.push_back(now - c);
+        c = now;
+      };
+      cv::Mat luma;
+      cv::cvtColor(rgba, luma, gray ? cv::COLOR_RGBA2GRAY : cv::COLOR_RGBA2BGR);
+      lap(luma_cpu);
+      cv::Mat img = lens.apply(luma);
+      lap(lens_cpu);
+      apply_effects(img, fx, noise, noise_rng);
+      lap(sensor_cpu);
+      const image_t msg = from_mat(img, opts.pixelformat, 1, opts.jpeg_quality);
+      lap(message_cpu);
+      buffer.resize(static_cast<std::size_t>(msg.getEncodedSize()));
+      msg.encode(buffer.data(), 0, static_cast<int>(buffer.size()));
+      lap(encode_cpu);
+    }
+  }
   // Lockstep over LCM with a trivial consumer that answers each image.
   double rtf = 0, frame_ms = 0, frame_cpu_ms = 0;
   uint64_t timeouts = 0;
+  // The camera stage as vsgrasp-trials --latency measures it (capture stamp
+  // to the image on the bus, the consumer's LCM receive time), split at the
+  // simulator's hand-over to LCM: capture to publish (render, lens, sensor,
+  // message), then publish (encode, send) to reception.
+  std::vector<double> capture_to_bus_ms, capture_to_publish_ms, publish_to_bus_ms;
+  std::mutex stage_mutex;
+  int64_t publish_start = 0;
   {
     std::atomic<bool> stop{false};
     std::thread consumer([&] {
       LcmNode node(url);
-      node.subscribe<image_t>("CAMERA_BOTTOM", [&](const image_t& img, const MessageInfo&) {
+      node.subscribe<image_t>("CAMERA_BOTTOM", [&](const image_t& img, const MessageInfo& info) {
+        if (const int64_t stamp = capture_stamp(img); stamp > 0) {
+          std::lock_guard<std::mutex> lock(stage_mutex);
+          capture_to_bus_ms.push_back((info.recv_utime - stamp) * 1e-3);
+          if (publish_start > 0) publish_to_bus_ms.push_back((info.recv_utime - publish_start) * 1e-3);
+        }
         joint_command_t c;
         c.utime = img.utime;
         c.source_utime = img.utime;
@@ -113,7 +178,19 @@ int run_bench(const SimulatorOptions& base_opts, const std::string& url, int fra
       while (!stop) node.handle(0.05);
     });
     LcmNode node(url);
-    auto s = std::make_unique<Simulator>(opts, lcm_outputs(node));
+    SimOutputs outputs = lcm_outputs(node);
+    outputs.camera = [&node, &stage_mutex, &publish_start, &capture_to_publish_ms](const image_t& img,
+                                                                                   const camera_info_t& info) {
+      const int64_t now = wall_utime_now();
+      {
+        std::lock_guard<std::mutex> lock(stage_mutex);
+        publish_start = now;
+        if (const int64_t stamp = capture_stamp(img); stamp > 0) capture_to_publish_ms.push_back((now - stamp) * 1e-3);
+      }
+      node.publish("CAMERA_BOTTOM", img);
+      node.publish("CAMERA_BOTTOM_INFO", info);
+    };
+    auto s = std::make_unique<Simulator>(opts, std::move(outputs));
     node.subscribe<joint_command_t>("ARM_COMMAND", [&](const joint_command_t& c, const MessageInfo&) { s->on_arm_command(c); });
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // consumer subscribed
     const auto t0 = clk::now();
@@ -160,6 +237,22 @@ int run_bench(const SimulatorOptions& base_opts, const std::string& url, int fra
                     {"includes", "GL render, readback, lens distortion, sensor noise"}};
   j["render_pinhole_ms"] = {{"median", rounded(percentile(pinhole_ms, 0.5), 3)},
                             {"p99", rounded(percentile(pinhole_ms, 0.99), 3)}};
+  auto median = [](const std::vector<double>& v) { return v.empty() ? 0.0 : rounded(percentile(v, 0.5), 3); };
+  j["camera_after_readback_cpu_ms"] = {{"luma", median(luma_cpu)},
+                                       {"lens", median(lens_cpu)},
+                                       {"sensor", median(sensor_cpu)},
+                                       {"message", median(message_cpu)},
+                                       {"encode", median(encode_cpu)}};
+  {
+    std::lock_guard<std::mutex> lock(stage_mutex);
+    j["camera_stage_ms"] = {{"capture_to_bus_median", median(capture_to_bus_ms)},
+                            {"capture_to_bus_p99", capture_to_bus_ms.empty() ? 0.0 : rounded(percentile(capture_to_bus_ms, 0.99), 3)},
+                            {"capture_to_publish_median", median(capture_to_publish_ms)},
+                            {"publish_to_bus_median", median(publish_to_bus_ms)},
+                            {"images", capture_to_bus_ms.size()},
+                            {"definition", "vsgrasp-trials --latency's camera stage in the lockstep run: capture stamp to "
+                                           "the consumer's LCM receive time, split at the simulator's publish"}};
+  }
   j["lockstep"] = {{"fps", rounded(sim.fps(), 1)},
                    {"frames", frames},
                    {"pixelformat", pixelformat_name(opts.pixelformat)},
@@ -369,6 +462,10 @@ int main(int argc, char** argv) {
       }
       update_rtf();
       const auto due = paced_start + std::chrono::microseconds(sim->utime() - paced_sim);
+      // The image the next step captures is of the world as it is now: it is
+      // rendered in the wait for that step's instant, and stamped with it.
+      sim->render_ahead(wall_utime_now() +
+                        std::chrono::duration_cast<std::chrono::microseconds>(due - clk::now()).count());
       do {
         const double wait = std::chrono::duration<double>(due - clk::now()).count();
         if (node.handle(std::max(0.0, wait)) <= 0 && wait <= 0) break;

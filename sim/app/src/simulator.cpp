@@ -99,6 +99,7 @@ void Simulator::reset(const Scenario& scenario, int64_t seed) {
   step_index_ = 0;
   next_capture_ = 0;
   pending_.clear();
+  ahead_.valid = false;
   fps_ = std::isnan(options_.fps) ? scenario.camera_fps : options_.fps;
   latency_ = std::isnan(options_.latency) ? scenario.image_latency : options_.latency;
   arm_->reset();
@@ -162,7 +163,10 @@ bool Simulator::on_control(const sim_control_t& msg, std::string* why) {
       step_frames_ = 0;
       return true;
     }
-    case sim_control_t::COMMAND_PAUSE: paused_ = true; return true;
+    case sim_control_t::COMMAND_PAUSE:
+      paused_ = true;
+      ahead_.capture_wall = 0;  // the paused time is no latency: stamped when captured
+      return true;
     case sim_control_t::COMMAND_RESUME:
       paused_ = false;
       step_frames_ = 0;
@@ -287,25 +291,48 @@ sim_status_t Simulator::status() const {
   return s;
 }
 
+image_t Simulator::camera_image() {
+  if (!renderer_) return image_t();
+  const Scenario& s = world_->scenario();
+  ImageEffects fx;
+  fx.exposure_gain = s.exposure_gain;
+  fx.blur_sigma = s.blur_sigma;
+  fx.noise_sigma = s.image_noise_sigma;
+  // A GRAY camera's image is rendered gray (the luma at read-back, lens and
+  // sensor on one channel), not converted from a BGR image afterwards.
+  const cv::Mat m = options_.pixelformat == image_t::PIXEL_FORMAT_GRAY ? renderer_->render_gray(*world_, fx, image_rng_)
+                                                                       : renderer_->render(*world_, fx, image_rng_);
+  return from_mat(m, options_.pixelformat, utime(), options_.jpeg_quality);
+}
+
+void Simulator::render_ahead(int64_t capture_wall) {
+  if (!renderer_ || paused_ || world_->time() + 1e-9 < next_capture_) return;
+  if (ahead_.valid && ahead_.episode == episode_ && ahead_.utime == utime()) return;
+  // Behind the wall clock (the instant has passed), the capture is now, as without rendering ahead.
+  const int64_t now = std::chrono::duration_cast<std::chrono::microseconds>(
+                          std::chrono::system_clock::now().time_since_epoch()).count();
+  ahead_.image = camera_image();
+  ahead_.valid = true;
+  ahead_.episode = episode_;
+  ahead_.utime = utime();
+  ahead_.capture_wall = std::max(capture_wall, now);
+}
+
 void Simulator::capture() {
   const int64_t t = utime();
   // The wall instant of the capture, for the loop latency in real time
-  // (vsgrasp-trials --latency): image metadata "capture_wall_utime".
-  const int64_t wall = std::chrono::duration_cast<std::chrono::microseconds>(
-                           std::chrono::system_clock::now().time_since_epoch()).count();
+  // (vsgrasp-trials --latency): image metadata "capture_wall_utime". Rendered
+  // ahead, the image's capture instant is the wall instant of its step.
+  int64_t wall = std::chrono::duration_cast<std::chrono::microseconds>(
+                     std::chrono::system_clock::now().time_since_epoch()).count();
   image_t img;
-  if (renderer_) {
-    const Scenario& s = world_->scenario();
-    ImageEffects fx;
-    fx.exposure_gain = s.exposure_gain;
-    fx.blur_sigma = s.blur_sigma;
-    fx.noise_sigma = s.image_noise_sigma;
-    // A GRAY camera's image is rendered gray (the luma at read-back, lens and
-    // sensor on one channel), not converted from a BGR image afterwards.
-    const cv::Mat m = options_.pixelformat == image_t::PIXEL_FORMAT_GRAY ? renderer_->render_gray(*world_, fx, image_rng_)
-                                                                         : renderer_->render(*world_, fx, image_rng_);
-    img = from_mat(m, options_.pixelformat, t, options_.jpeg_quality);
+  if (ahead_.valid && ahead_.episode == episode_ && ahead_.utime == t) {
+    img = std::move(ahead_.image);
+    if (ahead_.capture_wall > 0) wall = ahead_.capture_wall;
+  } else {
+    img = camera_image();
   }
+  ahead_.valid = false;
   img.utime = t;
   image_metadata_t stamp;
   stamp.key = "capture_wall_utime";
@@ -318,11 +345,22 @@ void Simulator::capture() {
 }
 
 void Simulator::publish_frame() {
-  const Pending p = std::move(pending_.front());
+  Pending p = std::move(pending_.front());
   pending_.erase(pending_.begin());
   last_frame_utime_ = p.image.utime;
   ++frame_;
   if (renderer_ && out_.camera) {
+    // The wall instant of the hand-over to LCM (metadata "publish_wall_utime"):
+    // splits the loop latency's camera stage into the render (capture to here,
+    // with the scenario's image latency) and the transport (here to the bus).
+    image_metadata_t stamp;
+    stamp.key = "publish_wall_utime";
+    const std::string text = std::to_string(std::chrono::duration_cast<std::chrono::microseconds>(
+                                                std::chrono::system_clock::now().time_since_epoch()).count());
+    stamp.value.assign(text.begin(), text.end());
+    stamp.n = static_cast<int32_t>(stamp.value.size());
+    p.image.metadata.push_back(std::move(stamp));
+    p.image.nmetadata = static_cast<int32_t>(p.image.metadata.size());
     camera_info_t info = info_;
     info.utime = p.image.utime;
     out_.camera(p.image, info);

@@ -237,12 +237,12 @@ std::string pushed_trial_plot(const ResultsInputs& in) {
   const fs::path script = dir / "push.gp";
   {
     std::ofstream g(script);
-    g << "set terminal " << term << " size 900,420\nset output '" << (dir / "push.png").string() << "'\n"
+    g << "set terminal " << term << " size 900,420\nset output 'push.png'\n"
       << "set termoption noenhanced\nset xlabel 't since START (s, sim)'\nset ylabel 'error (mm)'\nset grid\nset key top right\n"
       << "set arrow from " << onset << ", graph 0 to " << onset << ", graph 1 nohead dt 2 lc rgb 'red'\n"
       << "set label 'push' at " << onset << ", graph 0.95 offset 0.5,0 tc rgb 'red'\n"
-      << "plot '" << (dir / "push_hand.dat").string() << "' using 1:2 with lines lw 2 title 'hand error (servo, ARM_SERVO)'";
-    if (no > 0) g << ", '" << (dir / "push_object.dat").string() << "' using 1:2 with points pt 7 ps 0.4 title 'object pose error (tracker against truth)'";
+      << "plot 'push_hand.dat' using 1:2 with lines lw 2 title 'hand error (servo, ARM_SERVO)'";
+    if (no > 0) g << ", 'push_object.dat' using 1:2 with points pt 7 ps 0.4 title 'object pose error (tracker against truth)'";
     g << "\n";
   }
   if (trials::run_gnuplot(script.string(), (dir / "push.log").string()) && fs::exists(dir / "push.png"))

@@ -128,13 +128,13 @@ std::string plot_fig2(const Json& bench, const ResultsInputs& in) {
   if (term.empty()) return "";
   const fs::path png = dir / "fig2.png";
   const std::string script =
-      "set terminal " + term + " size 900,400\nset output '" + png.string() + "'\nset multiplot layout 1,2\n" +
+      "set terminal " + term + " size 900,400\nset output 'fig2.png'\nset multiplot layout 1,2\n" +
       "set xlabel 'distance (m)'\nset ylabel 'detection rate'\nset yrange [0:1.05]\nset key bottom left\n"
       "set title 'detection rate (every condition)'\n"
-      "plot '" + (dir / "fig2.dat").string() + "' using 1:2 with linespoints title 'roundel', '' using 1:3 with linespoints title 'QR'\n"
+      "plot 'fig2.dat' using 1:2 with linespoints title 'roundel', '' using 1:3 with linespoints title 'QR'\n"
       "set ylabel 'full search (ms, median)'\nset autoscale y\nset logscale y\nset key top left\n"
       "set title 'update time, full search'\n"
-      "plot '" + (dir / "fig2.dat").string() + "' using 1:4 with linespoints title 'roundel', '' using 1:5 with linespoints title 'QR'\n"
+      "plot 'fig2.dat' using 1:4 with linespoints title 'roundel', '' using 1:5 with linespoints title 'QR'\n"
       "unset multiplot\n";
   return draw(dir / "fig2.gp", script) && fs::exists(png) ? in.figures_link + "/fig2.png" : "";
 }
@@ -169,13 +169,13 @@ std::vector<std::string> plot_fig45(const FigureTrial& t, int trial, const Resul
     trials::write_plot_data(f, t.record, &arm_only);
   }
   trials::PlotRequest p;
-  p.data_file = (dir / "fig45.dat").string();
+  p.data_file = "fig45.dat";  // the scripts name their files in the figures' folder (run_gnuplot)
   p.terminal = term;
   p.title = "trial " + std::to_string(trial) + ", ARM_SERVO";
-  p.png_file = (dir / "fig4.png").string();
-  if (draw(dir / "fig4.gp", trials::error_plot_script(p)) && fs::exists(p.png_file)) out.push_back(in.figures_link + "/fig4.png");
-  p.png_file = (dir / "fig5.png").string();
-  if (draw(dir / "fig5.gp", trials::velocity_plot_script(p)) && fs::exists(p.png_file))
+  p.png_file = "fig4.png";
+  if (draw(dir / "fig4.gp", trials::error_plot_script(p)) && fs::exists(dir / p.png_file)) out.push_back(in.figures_link + "/fig4.png");
+  p.png_file = "fig5.png";
+  if (draw(dir / "fig5.gp", trials::velocity_plot_script(p)) && fs::exists(dir / p.png_file))
     out.push_back(in.figures_link + "/fig5.png");
   return out;
 }

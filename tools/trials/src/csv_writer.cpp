@@ -77,4 +77,14 @@ void write_cycles_csv(std::ostream& os, const TrialRecord& r) {
   }
 }
 
+void write_objects_csv(std::ostream& os, const TrialRecord& r) {
+  os << "t_s,state,error_mm,rot_deg,ex_mm,ey_mm,ez_mm,hand_distance_m,nfeatures,projection_error_deg,reason\n";
+  for (const auto& o : r.object_samples)
+    os << csv_number(o.t) << "," << static_cast<int>(o.status) << "," << csv_number(o.error * 1e3) << ","
+       << csv_number(o.rotation_error * 180.0 / M_PI) << "," << csv_number(o.error_xyz[0] * 1e3) << ","
+       << csv_number(o.error_xyz[1] * 1e3) << "," << csv_number(o.error_xyz[2] * 1e3) << ","
+       << csv_number(o.hand_distance) << "," << o.nfeatures << ","
+       << csv_number(o.projection_error) << "," << csv_field(o.reason) << "\n";
+}
+
 }  // namespace vsgrasp::trials

@@ -1,3 +1,4 @@
+#include <filesystem>
 #include "vsgrasp/trials/gnuplot_scripts.hpp"
 
 #include <cmath>
@@ -118,7 +119,9 @@ std::string velocity_plot_script(const PlotRequest& p) {
 }
 
 bool run_gnuplot(const std::string& script_file, const std::string& log_file) {
-  return process::run_logged({"gnuplot", script_file}, log_file) == 0;
+  std::string dir = std::filesystem::absolute(script_file).parent_path().string(), quoted;
+  for (char ch : dir) quoted += ch == '\'' ? std::string("''") : std::string(1, ch);  // gnuplot's '' in a '...' string
+  return process::run_logged({"gnuplot", "-e", "cd '" + quoted + "'", script_file}, log_file) == 0;
 }
 
 }  // namespace vsgrasp::trials

@@ -66,7 +66,8 @@ ProcessCommand logger_command(const std::string& lcm_logger, const std::string& 
   return {"lcm-logger", {lcm_logger, "--lcm-url=" + url, "-f", file}};
 }
 
-sim_control_t make_sim_reset(int64_t seed, int64_t utime, const std::string& profile, int8_t disturb) {
+sim_control_t make_sim_reset(int64_t seed, int64_t utime, const std::string& profile, int8_t disturb,
+                             const std::string& start) {
   sim_control_t m{};
   m.utime = utime;
   m.command = sim_control_t::COMMAND_RESET;
@@ -74,6 +75,14 @@ sim_control_t make_sim_reset(int64_t seed, int64_t utime, const std::string& pro
   m.scenario = sim::unset_scenario_message(true);
   m.scenario.profile = profile;
   m.scenario.disturb = disturb;
+  if (!start.empty() && start != profile) {
+    // The start's world of this seed gives the poses; the simulator draws
+    // the rest from `profile` (set fields do not shift its other draws).
+    const sim::Scenario s = sim::scenario_from_message(sim::unset_scenario_message(true), seed, start);
+    m.scenario.box_xy_yaw[0] = s.box_x, m.scenario.box_xy_yaw[1] = s.box_y, m.scenario.box_xy_yaw[2] = s.box_yaw;
+    m.scenario.robot_xy_yaw[0] = s.robot_x, m.scenario.robot_xy_yaw[1] = s.robot_y;
+    m.scenario.robot_xy_yaw[2] = s.robot_yaw;
+  }
   m.nsteps = 0;
   return m;
 }
@@ -258,7 +267,7 @@ TrialRecord Job::run_trial_untimed(const TrialSpec& spec) {
   const TrialSpec none = spec;
   node_->publish("SERVO_CONTROL", make_servo_control(servo_control_t::COMMAND_RESET, none, sim_.utime));
   const int64_t episode_before = have_sim_ ? sim_.episode : -1;
-  sim_control_t reset = make_sim_reset(spec.seed, sim_.utime, config_.profile, config_.disturb);
+  sim_control_t reset = make_sim_reset(spec.seed, sim_.utime, config_.profile, config_.disturb, config_.start);
   if (!config_.network.hand_plate.empty()) reset.scenario.hand_plate = config_.network.hand_plate;
   rec.set_disturbances(drawn_disturbances(reset));
   node_->publish("SIM_CONTROL", reset);

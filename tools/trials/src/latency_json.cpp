@@ -15,7 +15,9 @@ void write_latency_json(std::ostream& os, const LoopLatency& latency, const std:
   j["definition"] =
       "wall time per image: camera = capture (the simulator's stamp, image metadata capture_wall_utime) to the image "
       "on the bus; each tracker = image on the bus to its pose on the bus; servo = the later pose to the first "
-      "ARM/BASE/HEAD command of that image on the bus; total = capture to that command";
+      "ARM/BASE/HEAD command of that image on the bus; total = capture to that command; camera_split: "
+      "camera_render = capture to the simulator's hand-over to LCM (image metadata publish_wall_utime: render, "
+      "lens, sensor, the scenario's image latency), camera_transport = the hand-over to the image on the bus";
   j["stages"] = Json::object();
   for (const char* name : kLatencyStages) {
     const StageLatency s = latency.stage(name);
@@ -24,6 +26,15 @@ void write_latency_json(std::ostream& os, const LoopLatency& latency, const std:
                          {"p99_ms", rounded(s.p99_ms, 3)},
                          {"mean_ms", rounded(s.mean_ms, 3)},
                          {"max_ms", rounded(s.max_ms, 3)}};
+  }
+  // The camera stage's split, where the images carried the simulator's publish stamp.
+  j["camera_split"] = Json::object();
+  for (const char* name : kCameraSplit) {
+    const StageLatency s = latency.stage(name);
+    j["camera_split"][name] = {{"n", s.n},
+                               {"median_ms", rounded(s.median_ms, 3)},
+                               {"p99_ms", rounded(s.p99_ms, 3)},
+                               {"max_ms", rounded(s.max_ms, 3)}};
   }
   j["tracker_processing_ms_median"] = {{"hand", rounded(latency.tracker_processing_ms("hand"), 3)},
                                        {"object", rounded(latency.tracker_processing_ms("object"), 3)}};

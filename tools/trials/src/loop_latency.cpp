@@ -18,12 +18,13 @@ void LoopLatency::forget_old(int64_t source_utime) {
   while (!frames_.empty() && frames_.begin()->first < source_utime - kForgetAfterUs) frames_.erase(frames_.begin());
 }
 
-void LoopLatency::on_image(int64_t source_utime, int64_t capture_wall, int64_t arrival_wall) {
+void LoopLatency::on_image(int64_t source_utime, int64_t capture_wall, int64_t arrival_wall, int64_t publish_wall) {
   forget_old(source_utime);
   Frame& f = frames_[source_utime];
   if (f.image != 0) return;  // a duplicate
   ++images_;
   f.capture = capture_wall > 0 ? capture_wall : 0;
+  f.publish = publish_wall > 0 && f.capture > 0 && publish_wall >= f.capture ? publish_wall : 0;
   f.image = arrival_wall;
 }
 
@@ -44,6 +45,10 @@ void LoopLatency::on_command(int64_t source_utime, int64_t arrival_wall) {
   f.done = true;
   ++commanded_;
   if (f.capture > 0) samples_["camera"].push_back(ms(f.image - f.capture));
+  if (f.publish > 0) {
+    samples_["camera_render"].push_back(ms(f.publish - f.capture));
+    samples_["camera_transport"].push_back(ms(f.image - f.publish));
+  }
   int64_t inputs = 0;
   for (int64_t t : {f.hand, f.object})
     if (t != 0 && t <= arrival_wall) inputs = std::max(inputs, t);

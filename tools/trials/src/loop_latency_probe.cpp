@@ -7,9 +7,11 @@
 
 namespace vsgrasp::trials {
 
-int64_t capture_wall_utime(const image_t& img) {
+namespace {
+// The wall utime under `key` in the image's metadata (decimal text), 0 if absent or malformed.
+int64_t wall_stamp(const image_t& img, const char* key) {
   for (const auto& m : img.metadata) {
-    if (m.key != kCaptureWallKey) continue;
+    if (m.key != key) continue;
     const std::string text(m.value.begin(), m.value.end());
     try {
       std::size_t used = 0;
@@ -21,6 +23,11 @@ int64_t capture_wall_utime(const image_t& img) {
   }
   return 0;
 }
+}  // namespace
+
+int64_t capture_wall_utime(const image_t& img) { return wall_stamp(img, kCaptureWallKey); }
+
+int64_t publish_wall_utime(const image_t& img) { return wall_stamp(img, kPublishWallKey); }
 
 struct LoopLatencyProbe::Impl {
   explicit Impl(const std::string& url) : node(url) {}
@@ -35,7 +42,7 @@ LoopLatencyProbe::LoopLatencyProbe(const std::string& url) : impl_(std::make_uni
   Impl* p = impl_.get();
   p->node.subscribe<image_t>("CAMERA_BOTTOM", [p](const image_t& m, const MessageInfo& i) {
     std::lock_guard<std::mutex> lock(p->mutex);
-    p->latency.on_image(m.utime, capture_wall_utime(m), i.recv_utime);
+    p->latency.on_image(m.utime, capture_wall_utime(m), i.recv_utime, publish_wall_utime(m));
   });
   auto pose = [p](const char* tracker) {
     return [p, tracker](const tracked_pose_t& m, const MessageInfo& i) {

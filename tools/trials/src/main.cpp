@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
   fs::create_directories(out / "logs", ec);
   fs::create_directories(out / "plots", ec);
   fs::create_directories(out / "cycles", ec);
+  fs::create_directories(out / "objects", ec);
   if (ec) {
     log_error("cannot create ", out.string(), ": ", ec.message());
     return 2;
@@ -169,6 +170,7 @@ int main(int argc, char** argv) {
     c.network.hand_mask = o.hand_mask;
     c.network.hand_plate = o.hand_plate;
     c.profile = o.profile;
+    c.start = o.start;
     c.disturb = o.disturb_bits;
     if (o.relay) {
       c.network.robot_url = robot_lcm_url(j, static_cast<long>(::getpid()));
@@ -240,6 +242,8 @@ int main(int argc, char** argv) {
   for (const auto& r : finished) {
     std::ofstream f(out / "cycles" / ("trial" + std::to_string(r.spec.index) + ".csv"));
     write_cycles_csv(f, r);
+    std::ofstream objects(out / "objects" / ("trial" + std::to_string(r.spec.index) + ".csv"));
+    write_objects_csv(objects, r);
   }
   {
     std::ofstream f(out / "summary.json");

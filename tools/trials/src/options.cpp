@@ -116,6 +116,11 @@ ParseResult parse_trials_arguments(const std::vector<std::string>& args) {
                  "errors, far start, distractor; sim/README.md)")
       ->check(CLI::IsMember(sim::scenario_profiles()))
       ->capture_default_str();
+  app.add_option("--start", o.start,
+                 "profile whose start every reset takes: the robot's and the box's poses that profile draws with "
+                 "the trial's seed, the rest from --profile (default: --profile's own). --profile paper --start lab "
+                 "is the stage-2 calibration campaign: the paper's robot from the lab's near start")
+      ->check(CLI::IsMember(sim::scenario_profiles()));
   app.add_option("--disturb", o.disturb,
                  "disturbances the simulator draws with each trial's seed, comma separated: push (the box, 2-5 cm, "
                  "in stage 1 by time or stage 2 by the hand's distance), light (a drop to 30% for 1 s), occluder "

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 
@@ -197,8 +198,32 @@ void TrialRecorder::on_sim_status(const sim_status_t& m) {
 void TrialRecorder::on_sim_truth(const sim_truth_t& m) {
   if (phase_ != Phase::Running) return;
   truths_.push_back(m);
-  while (truths_.size() > 16) truths_.pop_front();
+  while (truths_.size() > 64) truths_.pop_front();
 }
+
+namespace {
+
+// Quaternions (w, x, y, z) of pose_t.
+using Quat = std::array<double, 4>;
+Quat quat(const pose_t& p) { return {p.quaternion[0], p.quaternion[1], p.quaternion[2], p.quaternion[3]}; }
+Quat conj(const Quat& q) { return {q[0], -q[1], -q[2], -q[3]}; }
+Quat mul(const Quat& a, const Quat& b) {
+  return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3], a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+          a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1], a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+}
+Quat normalised(Quat q) {
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (n > 0)
+    for (double& x : q) x /= n;
+  return q;
+}
+// v rotated by q.
+std::array<double, 3> rotate(const Quat& q, const std::array<double, 3>& v) {
+  const Quat r = mul(mul(q, {0, v[0], v[1], v[2]}), conj(q));
+  return {r[1], r[2], r[3]};
+}
+
+}  // namespace
 
 void TrialRecorder::on_object_pose(const tracked_pose_t& m) {
   if (phase_ == Phase::Running) {
@@ -206,35 +231,46 @@ void TrialRecorder::on_object_pose(const tracked_pose_t& m) {
     while (object_status_.size() > 32) object_status_.pop_front();
   }
   if (phase_ != Phase::Running || !servo_started_ || state_ != S::STATE_ARM_SERVO) return;
-  if (m.status != tracked_pose_t::STATUS_TRACKING) {
-    ++record_.object_not_tracking;
-    return;
-  }
+  ObjectSample o;
+  o.t = since_start(m.source_utime);
+  o.status = m.status;
+  o.nfeatures = m.nfeatures;
+  o.projection_error = m.reprojection_error;
+  o.reason = m.reason;
+  // The truth of the image: the SIM_TRUTH of that render (frame_utime), else
+  // the one nearest its capture, within 50 ms.
   const sim_truth_t* best = nullptr;
   int64_t best_dt = 0;
   for (const auto& t : truths_) {
-    const int64_t dt = std::llabs(t.utime - m.source_utime);
+    const int64_t dt = t.frame_utime == m.source_utime ? -1 : std::llabs(t.utime - m.source_utime);
     if (!best || dt < best_dt) best = &t, best_dt = dt;
   }
-  if (!best || best_dt > 50000) return;
-  // cMo = wMc^-1 wMo with the quaternions (w, x, y, z) of pose_t.
-  auto rot = [](const pose_t& p, const double v[3], double out[3]) {
-    const double w = p.quaternion[0], x = p.quaternion[1], y = p.quaternion[2], z = p.quaternion[3];
-    const double R[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
-                            {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
-                            {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
-    for (int i = 0; i < 3; ++i) out[i] = R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2];
-  };
-  // The box's origin in the camera: Rc^T (p_o - p_c), with Rc^T v = rot(conj q_c, v).
-  pose_t conj = best->wMc;
-  for (int i = 1; i < 4; ++i) conj.quaternion[i] = -conj.quaternion[i];
-  const double d[3] = {best->wMo.translation[0] - best->wMc.translation[0], best->wMo.translation[1] - best->wMc.translation[1],
-                       best->wMo.translation[2] - best->wMc.translation[2]};
-  double c_o[3];
-  rot(conj, d, c_o);
-  double e2 = 0;
-  for (int i = 0; i < 3; ++i) e2 += (m.pose.translation[i] - c_o[i]) * (m.pose.translation[i] - c_o[i]);
-  record_.object_errors.push_back(std::sqrt(e2));
+  if (best && best_dt > 50000) best = nullptr;
+  if (best)
+    o.hand_distance = std::hypot(best->wMh.translation[0] - best->wMo.translation[0],
+                                 best->wMh.translation[1] - best->wMo.translation[1],
+                                 best->wMh.translation[2] - best->wMo.translation[2]);
+  if (m.status != tracked_pose_t::STATUS_TRACKING) {
+    ++record_.object_not_tracking;
+    record_.object_samples.push_back(o);
+    return;
+  }
+  if (best) {
+    // cMo = wMc^-1 wMo: the box's origin in the camera Rc^T (p_o - p_c), its
+    // rotation q_c^-1 q_o.
+    const Quat qc = normalised(quat(best->wMc)), qo = normalised(quat(best->wMo));
+    const std::array<double, 3> d = {best->wMo.translation[0] - best->wMc.translation[0],
+                                     best->wMo.translation[1] - best->wMc.translation[1],
+                                     best->wMo.translation[2] - best->wMc.translation[2]};
+    const std::array<double, 3> c_o = rotate(conj(qc), d);
+    for (std::size_t i = 0; i < 3; ++i) o.error_xyz[i] = m.pose.translation[i] - c_o[i];
+    o.error = std::hypot(o.error_xyz[0], o.error_xyz[1], o.error_xyz[2]);
+    const Quat true_q = mul(conj(qc), qo), est_q = normalised(quat(m.pose));
+    const double dot = std::fabs(true_q[0] * est_q[0] + true_q[1] * est_q[1] + true_q[2] * est_q[2] + true_q[3] * est_q[3]);
+    o.rotation_error = 2 * std::acos(std::min(1.0, dot));
+    record_.object_errors.push_back(o.error);
+  }
+  record_.object_samples.push_back(o);
 }
 
 void TrialRecorder::abort(const std::string& cause) {

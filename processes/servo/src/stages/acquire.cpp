@@ -22,7 +22,10 @@
 // direction the box is seen in; that ray, from the camera's pose at the
 // image's head angles, meets the horizontal plane of the box's centre (its
 // height in the base frame from the teach: the table does not move) where the
-// box stands, a range PnP on a 25 px box gives only to a tenth. Two fixes
+// box stands, a range PnP on a 25 px box gives only to a tenth (the texture
+// search's fix, from the box's height in the image, to a fifth); a ray that
+// meets that plane beyond 1.8 times or within 1/1.8 of the fix's range is
+// refused (not the box: a textured patch on the wall or the floor). Two fixes
 // that agree (kFarAgreement, in the odometry frame), the base turns towards
 // that point and drives to kFarStopRange from it, the head looking at it;
 // there it waits kFarDwell for the initialiser. A goal reached without
@@ -87,6 +90,7 @@ constexpr double kFarDriveBearing = 0.5; // rad: beyond, the base turns on the s
 constexpr double kFarFixMaxAge = 3.0;    // s: older, the goal is not driven to
 constexpr double kFarDwell = 4.0;        // s stopped near the goal before it is abandoned
 constexpr double kFarAbandonRadius = 0.3; // m
+constexpr double kFarRangeAgreement = 1.8; // the plane's range within this factor of the fix's
 
 // Where the far fix of object.far puts the box on the floor, odometry frame;
 // nothing if its ray does not meet the box's plane ahead of the camera.
@@ -100,13 +104,13 @@ std::optional<Eigen::Vector2d> far_fix_on_floor(const StageContext& c) {
   const double range = d.norm();
   if (!(range > 0)) return std::nullopt;
   d /= range;
-  // Down towards the box's plane, and not beyond twice the PnP range (a ray
-  // nearly level meets it far away: then that range is all there is).
-  Eigen::Vector3d p = o + range * d;
-  if (d[2] < -1e-3) {
-    const double s = (bMo_taught[2][3] - o[2]) / d[2];
-    if (s > 0 && s < 2 * range) p = o + s * d;
-  }
+  // Down towards the box's plane, where the fix's own range says the box is
+  // (kFarRangeAgreement): a ray that misses the plane, or meets it far from
+  // that range, is not on the box (a textured patch on the wall or the floor).
+  if (!(d[2] < -1e-3)) return std::nullopt;
+  const double s = (bMo_taught[2][3] - o[2]) / d[2];
+  if (!(s > range / kFarRangeAgreement && s < range * kFarRangeAgreement)) return std::nullopt;
+  const Eigen::Vector3d p = o + s * d;
   const vpHomogeneousMatrix w = wMb(c.in.robot) * vpHomogeneousMatrix(p[0], p[1], p[2], 0, 0, 0);
   return Eigen::Vector2d(w[0][3], w[1][3]);
 }

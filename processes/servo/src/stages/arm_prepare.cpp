@@ -20,9 +20,9 @@
 #include <cmath>
 
 #include "stages/motion.hpp"
+#include "stages/reach.hpp"
 #include "stages/stage.hpp"
 #include "text.hpp"
-#include "vsgrasp/robot_model/inverse_kinematics.hpp"
 #include "vsgrasp/servo/joint_limit_avoidance.hpp"
 #include "vsgrasp/servo/stage_needs.hpp"
 
@@ -58,23 +58,11 @@ std::optional<GraspPlan> look_and_plan(const StageContext& c, ArmPrepareScratch&
   const Eigen::Vector2d head_taught(c.offset.head_yaw, c.offset.head_pitch);
   const vpHomogeneousMatrix tMh_taught = c.kin.tMc(head_taught) * c.offset.cMdBox * c.offset.oMh_star;
   plan.oMh_star = closest_symmetric_offset(c.offset.oMh_star, c.offset.symmetry_order, tMo, tMh_taught);
-  // Reachability on the nominal model (IK from the taught arm posture when
-  // the file has it, first holding the taught yaw, then with the yaw nearly
-  // free: the hand's yaw about the vertical is not servoed with 5 DOF). The
-  // motion itself follows the Cartesian waypoints.
-  Eigen::VectorXd seed = Eigen::Map<const Eigen::VectorXd>(k.arm_ik_seed, 5);
-  if (c.offset.arm_taught.size() == 5)
-    for (Eigen::Index i = 0; i < 5; ++i) seed[i] = c.offset.arm_taught[static_cast<std::size_t>(i)];
-  auto reach_error_of = [&](const vpHomogeneousMatrix& target) {
-    IkOptions o;
-    o.weights = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(k.grasp_ik_weights);
-    const IkResult holding_yaw = solve_ik(c.kin.gripper(), to_eigen(target), seed, o);
-    o.weights[5] = k.control_rotation_z ? k.grasp_ik_weights[3] : k.grasp_ik_free_yaw_weight;
-    return solve_ik(c.kin.gripper(), to_eigen(target), holding_yaw.q, o).position_error;
-  };
+  // Reachability on the nominal model (stages/reach.hpp): the motion itself
+  // follows the Cartesian waypoints.
   plan.tMh_grasp = tMo * plan.oMh_star;
   plan.tMh_pre = plan.tMh_grasp * tz(k.approach_height);
-  const double e_pre = reach_error_of(plan.tMh_pre), e_grasp = reach_error_of(plan.tMh_grasp);
+  const double e_pre = stages::reach_error(c, plan.tMh_pre), e_grasp = stages::reach_error(c, plan.tMh_grasp);
   if (e_pre > k.reach_tolerance || e_grasp > k.reach_tolerance) {
     *reach_error = std::max(e_pre, e_grasp);
     return std::nullopt;
@@ -144,7 +132,15 @@ StageStep arm_prepare(const StageContext& c, ArmPrepareScratch& s, GraspRun& run
     case Phase::Look: {
       double reach_error = 0;
       run.plan = look_and_plan(c, s, run, &reach_error);
-      if (reach_error > 0) {
+      const bool follows = !k.latch_object && k.mode == ServoMode::Pbvs;
+      if (reach_error > 0 && follows && run.follow.reapproaches < static_cast<uint64_t>(k.follow_max_reapproaches)) {
+        // Follow mode: a box pushed while stage 1 converged is approached
+        // again (the arm is still in the carry posture: no retreat).
+        ++run.follow.reapproaches;
+        step.next = Transition{S::STATE_BASE_APPROACH, "grasp pose out of reach of the nominal model (IK " +
+                                                           fixed(reach_error * 1e3) + " mm): re-approach " +
+                                                           std::to_string(run.follow.reapproaches)};
+      } else if (reach_error > 0) {
         step.next = Transition{S::STATE_FAILED, "grasp pose out of reach of the nominal model (IK " +
                                                     fixed(reach_error * 1e3) + " mm)"};
       } else if (run.plan) {

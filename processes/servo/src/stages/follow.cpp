@@ -7,31 +7,45 @@
 // ARM_PREPARE plans afresh.
 #include "stages/follow.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <visp3/core/vpRxyzVector.h>
+
 #include "stages/motion.hpp"
+#include "stages/reach.hpp"
 #include "text.hpp"
-#include "vsgrasp/robot_model/inverse_kinematics.hpp"
 #include "vsgrasp/servo/stage_needs.hpp"
 
 namespace vsgrasp::servo::stages {
 
 using S = servo_status_t;
 
+namespace {
+
+// The tracked object put back on the table (torso frame): a box slides and
+// turns about the vertical, it does not rise, sink or tilt. Its origin moved
+// along the camera's ray through it to the height of the plan's look (the
+// model-based tracker's error after a push or under the hand is mostly along
+// that ray, its depth: 2-3 cm while the image position is right), and its
+// rotation the look's, turned about the vertical by the tracked change of yaw.
+vpHomogeneousMatrix on_table(const vpHomogeneousMatrix& tMc, const vpHomogeneousMatrix& tMo,
+                             const vpHomogeneousMatrix& tMo_look) {
+  const vpTranslationVector C = tMc.getTranslationVector(), P = tMo.getTranslationVector();
+  const vpTranslationVector d = P - C;
+  double s = 1;
+  if (std::abs(d[2]) > 0.1 * d.frobeniusNorm()) s = std::clamp((tMo_look[2][3] - C[2]) / d[2], 0.5, 2.0);
+  const vpTranslationVector t = C + d * s;
+  const double yaw = std::atan2(tMo[1][0], tMo[0][0]) - std::atan2(tMo_look[1][0], tMo_look[0][0]);
+  const vpRotationMatrix R = vpRotationMatrix(vpRxyzVector(0, 0, yaw)) * tMo_look.getRotationMatrix();
+  return vpHomogeneousMatrix(t, R);
+}
+
+}  // namespace
+
 bool follows_object(const ServoConfig& config, State state, Phase phase) {
   if (config.latch_object || config.mode != ServoMode::Pbvs) return false;
   return state == S::STATE_ARM_SERVO ||
          (state == S::STATE_ARM_PREPARE && (phase == Phase::Rise || phase == Phase::Across));
-}
-
-double reach_error(const StageContext& c, const vpHomogeneousMatrix& tMh) {
-  const ServoConfig& k = c.config;
-  Eigen::VectorXd seed = Eigen::Map<const Eigen::VectorXd>(k.arm_ik_seed, 5);
-  if (c.offset.arm_taught.size() == 5)
-    for (Eigen::Index i = 0; i < 5; ++i) seed[i] = c.offset.arm_taught[static_cast<std::size_t>(i)];
-  IkOptions o;
-  o.weights = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(k.grasp_ik_weights);
-  const IkResult holding_yaw = solve_ik(c.kin.gripper(), to_eigen(tMh), seed, o);
-  o.weights[5] = k.control_rotation_z ? k.grasp_ik_weights[3] : k.grasp_ik_free_yaw_weight;
-  return solve_ik(c.kin.gripper(), to_eigen(tMh), holding_yaw.q, o).position_error;
 }
 
 std::optional<Transition> follow_object(const StageContext& c, GraspPlan& plan, FollowCounts& counts) {
@@ -47,7 +61,8 @@ std::optional<Transition> follow_object(const StageContext& c, GraspPlan& plan, 
     return std::nullopt;
   }
   if (o.tracking() && o.source_utime > f.last_utime() && pose_problem(o, "object", c.now, k.stale_bound).empty()) {
-    const vpHomogeneousMatrix tMo = c.kin.tMc(head_at(c, o.source_utime)) * o.M;
+    const vpHomogeneousMatrix tMc = c.kin.tMc(head_at(c, o.source_utime));
+    const vpHomogeneousMatrix tMo = on_table(tMc, tMc * o.M, c.kin.tMc(plan.head_at_latch) * plan.cMo_latched);
     switch (f.update(tMo, o.source_utime)) {
       case ObjectFollow::Verdict::Contradicted: ++counts.contradicted; break;
       case ObjectFollow::Verdict::Reanchored:
@@ -108,12 +123,57 @@ bool retreat(const StageContext& c, FollowRetreat& r, const Eigen::VectorXd& q_c
   return false;
 }
 
+bool gates_base_approach(const ServoConfig& config, State state) {
+  return !config.latch_object && config.mode == ServoMode::Pbvs && state == S::STATE_BASE_APPROACH;
+}
+
+void gate_base_object(const StageContext& c, BaseApproachScratch& s, FollowCounts& counts) {
+  const ServoConfig& k = c.config;
+  const RobotInput& robot = c.in.robot;
+  // The odometry of the last second, for the images' capture times.
+  if (robot.received && (s.odometry.empty() || robot.utime > s.odometry.back().first))
+    s.odometry.emplace_back(robot.utime, robot.odometry);
+  while (s.odometry.size() > 2 && s.odometry.front().first < robot.utime - 1'000'000)
+    s.odometry.erase(s.odometry.begin());
+  const PoseInput& o = c.in.object;
+  if (!o.tracking() || o.source_utime <= s.follow.last_utime() || !pose_problem(o, "object", c.now, k.stale_bound).empty())
+    return;
+  // The latest reading at or before the capture (else the oldest kept).
+  Eigen::Vector3d odometry = s.odometry.empty() ? robot.odometry : s.odometry.front().second;
+  for (const auto& [utime, xyz] : s.odometry)
+    if (utime <= o.source_utime) odometry = xyz;
+  const vpHomogeneousMatrix wMb_then(odometry[0], odometry[1], 0, 0, 0, odometry[2]);
+  const vpHomogeneousMatrix wMo = wMb_then * c.kin.bMc(head_at(c, o.source_utime)) * o.M;
+  if (!s.follow.anchored()) {
+    // The base's own motion widens the bound: in the odometry frame the
+    // tracker lags the ego-motion of an accelerating, turning base by
+    // centimetres (false contradictions at follow_max_speed alone); a jump of
+    // the tracked pose beyond that (a wrong minimum, a flip) still holds it.
+    ObjectFollowOptions options = k.follow_options();
+    options.max_speed += k.base_max_linear;
+    options.max_angular_speed += k.base_max_angular;
+    s.follow = ObjectFollow(options);
+    s.follow.anchor(wMo, o.source_utime);
+    return;
+  }
+  switch (s.follow.update(wMo, o.source_utime)) {
+    case ObjectFollow::Verdict::Contradicted: ++counts.contradicted; break;
+    case ObjectFollow::Verdict::Reanchored:
+      ++counts.contradicted;
+      ++counts.reanchors;
+      break;
+    default: break;
+  }
+}
+
 std::string follow_contradiction(const ServoState& s, const ServoConfig& config, State state) {
-  if (config.latch_object || config.mode != ServoMode::Pbvs || state != S::STATE_ARM_SERVO || !s.run.plan ||
-      !s.run.plan->follow.contradicted())
-    return "";
-  return s.run.plan->follow.contradiction() + "; " + std::to_string(s.run.follow.contradicted) +
-         " contradicted so far";
+  if (config.latch_object || config.mode != ServoMode::Pbvs) return "";
+  const ObjectFollow* f = nullptr;
+  if (state == S::STATE_ARM_SERVO && s.run.plan) f = &s.run.plan->follow;
+  if (state == S::STATE_BASE_APPROACH)
+    if (const auto* b = std::get_if<BaseApproachScratch>(&s.scratch)) f = &b->follow;
+  if (!f || !f->contradicted()) return "";
+  return f->contradiction() + "; " + std::to_string(s.run.follow.contradicted) + " contradicted so far";
 }
 
 }  // namespace vsgrasp::servo::stages

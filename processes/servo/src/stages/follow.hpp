@@ -23,8 +23,21 @@ bool follows_object(const ServoConfig& config, State state, Phase phase);
 // follow_max_reapproaches of them.
 std::optional<Transition> follow_object(const StageContext& c, GraspPlan& plan, FollowCounts& counts);
 
+// Follow mode's gate in stage 1 (BASE_APPROACH, PBVS, latch_object false),
+// run by the machine before the guard, in HOLD too: each new object pose
+// (TRACKING and fresh) carried into the odometry frame with the head angles
+// and the odometry read when its image was captured, given to the scratch's
+// ObjectFollow (anchored at the first; its speed bounds widened by
+// base_max_linear and base_max_angular). The base's law still uses the live
+// pose; a pose that contradicts the followed one holds the base (HOLD)
+// instead, until one agrees again or follow_reanchor_images agree among
+// themselves.
+bool gates_base_approach(const ServoConfig& config, State state);
+void gate_base_object(const StageContext& c, BaseApproachScratch& s, FollowCounts& counts);
+
 // The contradiction that holds `state` (the held state in HOLD): "" unless
-// follow mode, ARM_SERVO, and the latest object pose contradicted the followed one.
+// follow mode, ARM_SERVO or BASE_APPROACH, and the latest object pose
+// contradicted the followed one.
 std::string follow_contradiction(const ServoState& s, const ServoConfig& config, State state);
 
 // BASE_APPROACH's cycles after a re-approach, the base still: the hand up by
@@ -32,9 +45,5 @@ std::string follow_contradiction(const ServoState& s, const ServoConfig& config,
 // moves, to follow_retreat_carry_tolerance), each for at most
 // follow_retreat_time; true when both are done.
 bool retreat(const StageContext& c, FollowRetreat& r, const Eigen::VectorXd& q_carry, Motion* m);
-
-// The IK position error (m) of the nominal gripper at tMh (torso frame): the
-// taught arm posture as the seed, the taught yaw first held, then nearly free.
-double reach_error(const StageContext& c, const vpHomogeneousMatrix& tMh);
 
 }  // namespace vsgrasp::servo::stages

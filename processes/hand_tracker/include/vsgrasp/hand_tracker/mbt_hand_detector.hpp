@@ -24,6 +24,7 @@
 #include <visp3/core/vpImage.h>
 
 #include "vsgrasp/camera_info_t.hpp"
+#include "vsgrasp/hand_tracker/hand_edge_search.hpp"
 #include "vsgrasp/hand_tracker/hand_pose_prediction.hpp"
 #include "vsgrasp/image_t.hpp"
 #include "vsgrasp/tracked_pose_t.hpp"
@@ -48,10 +49,12 @@ struct MbtHandParams {
   // object's edges: the calibration error stays well inside it.
   double max_prediction_error_m = 0.06;
   double max_prediction_error_deg = 20;
-  // From a prediction: edge search range (px) and track() iterations on the
-  // same image, stopped when the pose moves less than init_converged_m.
-  int init_range_px = 30;
-  int init_iterations = 6;
+  // From a start (the prediction, or each coarse hypothesis): edge search
+  // range (px) and track() iterations on the same image, stopped when the
+  // pose moves less than init_converged_m. The coarse search brings the start
+  // within a few pixels: a short range keeps ViSP off the nearby edges.
+  int init_range_px = 12;
+  int init_iterations = 3;
   double init_converged_m = 0.0003;
   // ViSP's scan-line hidden-line test (parts hiding one another's edges):
   // off, the faces turned away from the camera are still left out.
@@ -63,6 +66,16 @@ struct MbtHandParams {
   // mean differ from a 6 px band around the face by min_back_contrast.
   double max_back_stddev = 20;
   double min_back_contrast = 15;
+  // Off where the back carries the marker plate (--detector fused).
+  bool back_check = true;
+  // Coarse to fine from a prediction: the edge-agreement search over the
+  // prediction's uncertainty (hand_edge_search.hpp), then ViSP's fine
+  // tracking from each kept hypothesis; the healthy one whose model edges
+  // agree best with the image is kept. Off: ViSP from the prediction alone.
+  bool coarse_search = true;
+  HandEdgeSearchParams search;
+  // Health: the model's edges at the tracked pose must lie on image edges.
+  double min_edge_agreement = 0.3;
 };
 
 class MbtHandDetector {
@@ -82,9 +95,16 @@ class MbtHandDetector {
   tracked_pose_t process(const cv::Mat& gray, int64_t source_utime);
   // Forget the track: the next frame starts from the prediction.
   void reset();
+  // Track on from cMh on the next frame (a pose from elsewhere: the roundels),
+  // with `prediction` the joints' prediction of the frame cMh was measured on.
+  void seed(const vpHomogeneousMatrix& cMh, const std::optional<HandPrediction>& prediction);
   bool tracking() const { return last_.has_value(); }
   // track() calls on the last frame (1 while tracking, more after a loss).
   int iterations() const { return iterations_; }
+  // Edge agreement (0..1, hand_edge_search.hpp) of the last frame's pose.
+  double edge_agreement() const { return edge_agreement_; }
+  // Hypotheses the fine tracker was started from on the last frame.
+  int hypotheses() const { return hypotheses_; }
   const char* name() const { return "mbt"; }
 
  private:
@@ -96,6 +116,11 @@ class MbtHandDetector {
   // Why the image at cMh_ does not show the hand's back ("" if it does).
   std::string back_of_hand_check() const;
   void undistort(const cv::Mat& gray);
+  // ViSP from `start` on I_ (several passes when recovering); cMh_ and the
+  // feature counts after it. Throws vpException.
+  void fine(const vpHomogeneousMatrix& start, bool recover);
+  // Why cMh_ is not the hand ("" when healthy).
+  std::string health(bool recover, const std::optional<HandPrediction>& pred);
 
   MbtHandParams params_;
   std::unique_ptr<vpMbGenericTracker> tracker_;
@@ -107,8 +132,13 @@ class MbtHandDetector {
   vpImage<unsigned char> I_;
   std::optional<HandPrediction> prediction_;
   std::optional<Last> last_;
+  bool visp_started_ = false;  // initFromPose called since the camera was set
   vpHomogeneousMatrix cMh_;
   std::vector<std::array<double, 3>> back_;  // the back face's corners, hand frame
+  std::unique_ptr<HandEdgeSearch> search_;
+  cv::Mat undistorted_;
+  double edge_agreement_ = 0;
+  int hypotheses_ = 0;
   double projection_error_ = 0;
   unsigned edge_ = 0, klt_ = 0;
   int iterations_ = 0;

@@ -27,6 +27,8 @@
 #include <visp3/core/vpImage.h>
 #include <visp3/vision/vpKeyPoint.h>
 
+#include "vsgrasp/object_tracker/far_texture.hpp"
+
 namespace vsgrasp::object {
 
 struct InitialiserParams {
@@ -66,6 +68,17 @@ struct InitialiserParams {
   // far fix alone (the box's keypoints at 1.2-1.7 m are too small for pass 1
   // to vote for a window). <= 1: not searched.
   double far_upscale = 2.0;
+  // The texture search (far_texture.hpp) when pass 1 finds no pose: its best
+  // texture_windows candidates are searched first as pass-2 windows (a side
+  // of at least 1.6 box heights, upscaled to at most texture_window_max_px),
+  // and, if no window gives a pose or a keypoint far fix, its best candidate
+  // is the far fix (DetectReport::far_source "texture"): the ray through its
+  // centre, the range its height gives, upright. It replaces the whole-image
+  // far pass above (run only when the texture search has no candidate).
+  bool far_texture = true;
+  int texture_windows = 2;
+  int texture_window_max_px = 600;
+  FarTextureParams texture;  // its object size is set from the learned model's extent on load
 };
 
 // What the last detect() did (for benchmarks and logs).
@@ -81,6 +94,8 @@ struct DetectReport {
   // pixels; its range only to about a tenth (PnP on a 25 px box).
   std::optional<vpHomogeneousMatrix> far;
   int far_inliers = 0;
+  std::string far_source;     // "keypoints" or "texture" (far_texture.hpp), "" without a far fix
+  std::vector<FarTextureCandidate> texture;  // the texture search's candidates, best first (when it ran)
 };
 
 class KeypointInitialiser {

@@ -47,6 +47,15 @@ struct ObjectTrackerParams {
   // reset) and the features are seeded again from it on the next frame the
   // box is seen. Likewise when fewer than min_features remain outside the mask.
   double min_visible_fraction = 0.3;
+  // Every this many TRACKING frames the features are seeded again from the
+  // pose just tracked (0: never). ViSP's KLT points are placed on the model at
+  // the pose of their seeding and then only measure the motion since: a pose
+  // off by a few mm there stays off by as much for as long as they last (the
+  // camera and the box still in ARM_SERVO), the moving edges' pull being
+  // weighed against hundreds of points that agree with it. Seeded again, the
+  // points hold the pose only from frame to frame, and the edges bring it
+  // back onto the box's outline.
+  int refresh_frames = 0;
 };
 
 class ObjectTracker {
@@ -70,7 +79,13 @@ class ObjectTracker {
   // The hand's silhouette in the next image processed (8-bit, the image's
   // size, 255 on the hand; hand_silhouette.hpp), for that image only: no
   // moving-edge site or KLT point is kept inside it. Empty: no mask.
-  void set_hand_mask(const cv::Mat& hand) { hand_ = hand; }
+  void set_hand_mask(const cv::Mat& hand) { hand_ = hand, hand_core_ = cv::Mat(); }
+  // The same with what the hand itself hides (its shapes without the margin
+  // for the error of its pose, 255 on the hand): the box's visible fraction
+  // (min_visible_fraction) is measured against it, since the margin only
+  // says where the hand may be, not that the box is hidden there; features
+  // are still kept out of the whole of `hand`.
+  void set_hand_mask(const cv::Mat& hand, const cv::Mat& hand_core) { hand_ = hand, hand_core_ = hand_core; }
   tracked_pose_t process(const image_t& image);
   tracked_pose_t process(const cv::Mat& gray, int64_t source_utime);
   bool initialised() const { return initialised_; }
@@ -117,11 +132,12 @@ class ObjectTracker {
   unsigned edge_ = 0, klt_ = 0;
   // The hand mask: hand_ as given, mask_ what ViSP keeps a pointer to (true:
   // features allowed), reseed_ after frames held under the hand.
-  cv::Mat hand_;
+  cv::Mat hand_, hand_core_;
   vpImage<bool> mask_;
   bool last_masked_ = false, reseed_ = false;
   double visible_fraction_ = 1.0;
   uint64_t occluded_frames_ = 0;
+  int since_seed_ = 0;  // TRACKING frames since the features were seeded
   Eigen::Vector3d bbox_min_ = Eigen::Vector3d::Zero(), bbox_max_ = Eigen::Vector3d::Zero();
 };
 

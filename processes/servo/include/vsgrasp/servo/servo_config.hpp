@@ -184,6 +184,11 @@ struct ServoConfig {
   double follow_retreat_height = 0.08;
   double follow_retreat_carry_tolerance = 0.1;
   double follow_retreat_time = 3.0;
+  // m: in ARM_SERVO's descent, a hand this far across the approach axis (h*
+  // x, y) from the followed object's grasp pose (the box moved under it)
+  // starts the descent again from approach_height above the grasp pose: the
+  // hand lifts off the box instead of dragging it along at its top.
+  double follow_redescent_error = 0.01;
   JointLimitAvoidanceOptions avoidance;  // file keys avoidance_rho, _rho1, _lambda_tune, _e0, _min_projection
   double arm_max_speed = 0.8;      // rad/s per joint, direction kept (Pepper's arm: 7-9 rad/s; 0.4 held the elbow back in ARM_PREPARE)
   // m: pre-grasp reached, descend (a hand further off catches the top's

@@ -64,6 +64,7 @@ struct FollowCounts {
   uint64_t held_cycles = 0;        // cycles in HOLD on a contradicted pose
   uint64_t reanchors = 0;          // the followed pose started afresh (the box knocked)
   uint64_t reapproaches = 0;       // back to BASE_APPROACH: the box out of the arm's reach
+  uint64_t redescents = 0;         // ARM_SERVO's descent started again (the box moved under the hand)
   uint64_t bad_pose_commands = 0;  // cycles that moved the robot on a LOST, stale or contradicted object pose (0)
 };
 
@@ -115,6 +116,10 @@ struct BaseApproachScratch {
   Phase phase = Phase::Measure;           // Measure (PBVS), or LookOnce then OnOdometry (open loop)
   std::vector<vpHomogeneousMatrix> looks; // open loop: wMo of the images of the one look
   int64_t last_look_utime = 0;
+  // Follow mode's gate (stages/follow.hpp): the measured object in the
+  // odometry frame, and the odometry readings of the last second (utime, x, y, yaw).
+  ObjectFollow follow;
+  std::vector<std::pair<int64_t, Eigen::Vector3d>> odometry;
 };
 struct ArmPrepareScratch {
   Phase phase = Phase::HeadToTaught;      // HeadToTaught, Look, Rise, Across

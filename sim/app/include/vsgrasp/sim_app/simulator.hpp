@@ -83,6 +83,14 @@ class Simulator {
   // a camera). Returns the utime of that frame.
   int64_t advance_frame();
 
+  // Real time: renders now the image the next step() captures, if it
+  // captures one, so that the render runs in the wait for that step's wall
+  // instant instead of after it. capture_wall: that instant (system clock,
+  // us), stamped as the image's capture_wall_utime (now instead, if that
+  // instant has passed: the simulator is behind). The world the next step
+  // captures is the one of now (commands act from that step's physics on).
+  void render_ahead(int64_t capture_wall);
+
   bool paused() const { return paused_; }
   int pending_steps() const { return step_frames_; }  // frames left of a STEP order
   void consume_step_frame() {
@@ -124,6 +132,7 @@ class Simulator {
  private:
   void publish_frame();
   void capture();
+  image_t camera_image();  // the image of the world now, without stamps
   template <class Gate, class Msg>
   bool accept(Gate& gate, const Msg& cmd, const char* channel);
   void heard(LockstepAnswer::Stream stream, int64_t source_utime);
@@ -152,6 +161,12 @@ class Simulator {
     image_t image;
   };
   std::vector<Pending> pending_;
+  // An image rendered ahead (render_ahead) for the capture at `utime` of `episode`.
+  struct Ahead {
+    bool valid = false;
+    int64_t episode = 0, utime = 0, capture_wall = 0;  // capture_wall 0: stamp at the capture
+    image_t image;
+  } ahead_;
   int64_t last_frame_utime_ = 0;
   bool paused_ = false;
   int step_frames_ = 0;

@@ -19,5 +19,10 @@ std::string csv_number(double v);
 void write_trials_csv(std::ostream& os, const std::vector<TrialRecord>& records);
 // t, state, error[6], |t|, |theta u|, gain, the 5 arm joint velocities.
 void write_cycles_csv(std::ostream& os, const TrialRecord& record);
+// objects/trial<K>.csv: one row per OBJECT_POSE of ARM_SERVO (ObjectSample):
+// t_s,state,error_mm,rot_deg,ex_mm,ey_mm,ez_mm (camera frame),hand_distance_m,nfeatures,projection_error_deg,reason
+// (state: tracked_pose_t STATUS_*; error_mm and rot_deg empty unless TRACKING
+// against a truth).
+void write_objects_csv(std::ostream& os, const TrialRecord& record);
 
 }  // namespace vsgrasp::trials

@@ -32,7 +32,10 @@ struct PlotRequest {
 std::string error_plot_script(const PlotRequest& p);
 std::string velocity_plot_script(const PlotRequest& p);
 
-// Runs `gnuplot script` with its output into log_file; true on exit 0.
+// Runs `gnuplot script` with its output into log_file, in the script's own
+// folder (gnuplot's `cd` before the script: a script may name its data and
+// image files relative to that folder, so that a committed script does not
+// carry the path of the checkout that drew it); true on exit 0.
 bool run_gnuplot(const std::string& script_file, const std::string& log_file);
 
 }  // namespace vsgrasp::trials

@@ -70,7 +70,11 @@ ProcessCommand logger_command(const std::string& lcm_logger, const std::string& 
 
 // SIM_CONTROL reset with `seed` and a randomised scenario, every field unset,
 // asking for the `disturb` (DISTURB_* bits) disturbances.
-sim_control_t make_sim_reset(int64_t seed, int64_t utime, const std::string& profile = "", int8_t disturb = 0);
+// With `start` (a profile other than `profile`), the reset sets the robot's
+// and the box's start poses to those `start` draws with the seed; the rest is
+// drawn from `profile`.
+sim_control_t make_sim_reset(int64_t seed, int64_t utime, const std::string& profile = "", int8_t disturb = 0,
+                             const std::string& start = "");
 // The disturbances that reset draws (what the simulator draws from it with
 // its seed; all NaN when it draws none or the reset would be refused).
 TrialDisturbances drawn_disturbances(const sim_control_t& reset);
@@ -87,6 +91,7 @@ struct JobConfig {
   bool keep_logs = false;
   JobNetwork network;         // realtime / relay with faults
   std::string profile = "lab";  // scenario profile (--profile)
+  std::string start;            // --start: the profile the start poses come from ("" = profile's)
   int8_t disturb = 0;           // --disturb: DISTURB_* bits of every reset
   double startup_timeout_s = 120;
   double silence_timeout_s = 30;  // wall s without SIM_STATUS during a trial

@@ -10,6 +10,9 @@
 //
 // Stages of one image:
 //   camera          capture -> image on the bus (render, conversion, publication, transport)
+//     split, where the image also carries the simulator's publish stamp (kPublishWallKey):
+//     camera_render    capture -> the simulator's hand-over to LCM (render, lens, sensor, image latency)
+//     camera_transport the hand-over -> image on the bus (encoding, sending, reception)
 //   hand_tracker    image on the bus -> HAND_POSE of it on the bus
 //   object_tracker  image on the bus -> OBJECT_POSE of it on the bus
 //   servo           the later of the two poses -> the first command of that image
@@ -24,6 +27,10 @@ namespace vsgrasp::trials {
 
 // The metadata key of image_t that carries the capture's wall utime (decimal text).
 constexpr const char* kCaptureWallKey = "capture_wall_utime";
+// The key of the wall utime at which the simulator handed the image to LCM.
+constexpr const char* kPublishWallKey = "publish_wall_utime";
+// The camera stage's two parts (reported beside kLatencyStages, where stamped).
+constexpr std::array<const char*, 2> kCameraSplit = {"camera_render", "camera_transport"};
 
 constexpr std::array<const char*, 5> kLatencyStages = {"camera", "hand_tracker", "object_tracker", "servo", "total"};
 
@@ -34,8 +41,8 @@ struct StageLatency {
 
 class LoopLatency {
  public:
-  // capture_wall <= 0: the image carried no capture stamp.
-  void on_image(int64_t source_utime, int64_t capture_wall, int64_t arrival_wall);
+  // capture_wall <= 0: the image carried no capture stamp; publish_wall <= 0: no publish stamp.
+  void on_image(int64_t source_utime, int64_t capture_wall, int64_t arrival_wall, int64_t publish_wall = 0);
   // tracker: "hand" or "object"; processing_us: what the tracker itself reports.
   void on_pose(const std::string& tracker, int64_t source_utime, int64_t arrival_wall, int64_t processing_us);
   // A command (ARM_COMMAND, BASE_COMMAND, HEAD_COMMAND); only the first of each image counts.
@@ -54,7 +61,7 @@ class LoopLatency {
 
  private:
   struct Frame {
-    int64_t capture = 0, image = 0, hand = 0, object = 0;
+    int64_t capture = 0, publish = 0, image = 0, hand = 0, object = 0;
     bool done = false;
   };
   void forget_old(int64_t source_utime);

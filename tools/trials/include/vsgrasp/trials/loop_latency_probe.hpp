@@ -17,6 +17,8 @@ namespace vsgrasp::trials {
 
 // The capture wall utime an image carries under kCaptureWallKey (0 when none).
 int64_t capture_wall_utime(const image_t& img);
+// The wall utime of the simulator's hand-over to LCM, under kPublishWallKey (0 when none).
+int64_t publish_wall_utime(const image_t& img);
 
 class LoopLatencyProbe {
  public:

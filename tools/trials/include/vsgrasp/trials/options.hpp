@@ -53,6 +53,11 @@ struct TrialsOptions {
   long long fault_seed = 0;                  // --fault-seed (default: --seed)
   bool realtime = false;                     // --realtime (implied by --relay / --fault)
   std::string profile = "lab";               // --profile: the simulator's scenario profile (lab | paper)
+  // --start: the profile whose start (robot pose, box pose) every reset takes
+  // ("" = --profile's own). `--profile paper --start lab` is the stage-2
+  // calibration campaign: the paper's robot (latency, joint errors, light,
+  // distractor) from the lab's near start (sim/README.md).
+  std::string start;
   // --latency: a listener per job records the loop's wall-time latency per
   // stage (loop_latency.hpp) into OUT/latency.json.
   bool latency = false;

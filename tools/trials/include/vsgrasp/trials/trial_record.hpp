@@ -26,6 +26,23 @@ struct CycleSample {
   std::array<double, 5> arm_velocity{};  // rad/s, kArmJointNames order (0 when not commanded)
 };
 
+// One OBJECT_POSE received during ARM_SERVO (objects/trial<K>.csv): its
+// image's time, the tracker's status, and for a TRACKING pose its errors
+// against SIM_TRUTH at that image (NaN otherwise, or when no truth was near);
+// the hand's grasp frame's distance to the box then (the truth's), and what
+// the tracker used (features, projection error).
+struct ObjectSample {
+  double t = 0;                   // s since START, of the image (source_utime)
+  int8_t status = 0;              // tracked_pose_t STATUS_*
+  double error = kNaN;            // m, translation of cMo against the truth
+  std::array<double, 3> error_xyz{kNaN, kNaN, kNaN};  // m, its components in the camera frame (z: depth)
+  double rotation_error = kNaN;   // rad
+  double hand_distance = kNaN;    // m, |wMh.t - wMo.t| of the truth
+  int nfeatures = 0;
+  double projection_error = kNaN;  // deg (the object tracker's)
+  std::string reason;             // why not TRACKING
+};
+
 struct StageTime {
   std::string name;   // servo_status_t state_name
   double seconds = 0;
@@ -89,6 +106,8 @@ struct TrialRecord {
   // translation error in m; and the OBJECT_POSEs of ARM_SERVO not TRACKING.
   std::vector<double> object_errors;
   int object_not_tracking = 0;
+  // Every OBJECT_POSE of ARM_SERVO, TRACKING or not, with its errors.
+  std::vector<ObjectSample> object_samples;
   // Commands computed from a LOST object pose: SERVO_STATUS cycles of
   // BASE_APPROACH (stage 1) and of ARM_SERVO (stage 2) with a non-zero
   // command while the OBJECT_POSE of their image (source_utime) was not

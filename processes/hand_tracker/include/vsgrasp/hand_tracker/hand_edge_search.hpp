@@ -1,0 +1,84 @@
+#pragma once
+// Coarse search for the markerless hand tracker: the hand's model edges
+// (the boxes' edges of the faces turned to the camera, the cylinders' limbs)
+// projected at a candidate cMh and scored by how well they lie on the image's
+// edges: at points sampled along each projected edge, the grey-level
+// gradient across it on a half-size, smoothed image, saturated (g / (g + g0))
+// so that one strong edge (a table's border) does not outweigh many weak
+// ones, averaged over the samples (0: no edge anywhere, towards 1: every
+// model edge on a contrasted image edge). The search walks a grid of camera-
+// frame translations around the joints' prediction (its uncertainty), keeps
+// the best few well apart, and climbs each locally in translation and
+// rotation: the starting poses for ViSP's fine tracking. The same score at
+// the tracked pose is a health check.
+#include <opencv2/core.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+
+namespace vsgrasp::hand {
+
+class HandEdgeModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The .cao's geometry (V1: points, faces from points, cylinders), hand frame.
+struct HandEdgeModel {
+  struct Cylinder {
+    int a, b;
+    double radius;
+  };
+  std::vector<cv::Point3d> points;
+  std::vector<std::vector<int>> faces;  // ViSP order: (p1 - p0) x (p2 - p1) points out
+  std::vector<Cylinder> cylinders;
+  // Unique face edges (point indices) and the faces each borders.
+  struct Edge {
+    int a, b;
+    std::vector<int> faces;
+  };
+  std::vector<Edge> edges;
+};
+
+// Throws HandEdgeModelError for a file it cannot read or that ends early.
+HandEdgeModel load_hand_edge_model(const std::string& cao);
+
+struct HandEdgeSearchParams {
+  double xy_half_m = 0.048;   // translation searched across the view, each way
+  double xy_step_m = 0.004;
+  double z_half_m = 0.04;     // along the line of sight
+  double z_step_m = 0.02;
+  int keep = 3;               // hypotheses handed to the fine tracker
+  double separation_m = 0.012;  // kept hypotheses at least this far apart
+  double climb_step_m = 0.002, climb_step_rad = 0.025, climb_min_m = 0.0005;
+  double contrast = 40;       // g0 of the saturation, Sobel units on the half-size image
+  double sample_px = 2;       // sample spacing along an edge, half-size pixels
+};
+
+class HandEdgeSearch {
+ public:
+  HandEdgeSearch(HandEdgeModel model, const HandEdgeSearchParams& params) : model_(std::move(model)), params_(params) {}
+  // The undistorted 8-bit grey image and its camera (full size).
+  void set_image(const cv::Mat& gray, const vpCameraParameters& cam);
+  // Edge agreement of the model at cMh, 0..1 (0 if no edge projects into the image).
+  double score(const vpHomogeneousMatrix& cMh) const;
+  struct Hypothesis {
+    vpHomogeneousMatrix cMh;
+    double score;
+  };
+  // Best first, at most params.keep, each climbed to its local best.
+  std::vector<Hypothesis> search(const vpHomogeneousMatrix& predicted) const;
+  const HandEdgeSearchParams& params() const { return params_; }
+  const HandEdgeModel& model() const { return model_; }
+
+ private:
+  double climb(vpHomogeneousMatrix& cMh, double start) const;
+  HandEdgeModel model_;
+  HandEdgeSearchParams params_;
+  cv::Mat gx_, gy_;  // half-size gradients (float)
+  double px_ = 0, py_ = 0, u0_ = 0, v0_ = 0;  // half-size intrinsics
+};
+
+}  // namespace vsgrasp::hand

@@ -1,0 +1,229 @@
+#include "vsgrasp/hand_tracker/hand_edge_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <opencv2/imgproc.hpp>
+#include <visp3/core/vpRotationMatrix.h>
+#include <visp3/core/vpThetaUVector.h>
+
+namespace vsgrasp::hand {
+
+HandEdgeModel load_hand_edge_model(const std::string& cao) {
+  std::ifstream f(cao);
+  if (!f) throw HandEdgeModelError(cao + ": cannot read the hand model");
+  std::vector<std::string> tokens;
+  for (std::string line; std::getline(f, line);) {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream ls(line);
+    for (std::string t; ls >> t;) tokens.push_back(t);
+  }
+  std::size_t i = 0;
+  auto next = [&]() -> double {
+    if (i >= tokens.size()) throw HandEdgeModelError(cao + ": the model ends early");
+    try {
+      return std::stod(tokens[i++]);
+    } catch (const std::exception&) {
+      throw HandEdgeModelError(cao + ": '" + tokens[i - 1] + "' is not a number");
+    }
+  };
+  if (i < tokens.size() && tokens[i] == "V1") ++i;
+  HandEdgeModel m;
+  m.points.resize(static_cast<std::size_t>(next()));
+  for (auto& p : m.points) p = {next(), next(), next()};
+  auto index = [&](double v) {
+    const int k = static_cast<int>(v);
+    if (k < 0 || static_cast<std::size_t>(k) >= m.points.size()) throw HandEdgeModelError(cao + ": names point " + std::to_string(k));
+    return k;
+  };
+  const int lines = static_cast<int>(next());
+  for (int k = 0; k < 2 * lines; ++k) next();
+  const int line_faces = static_cast<int>(next());
+  for (int k = 0; k < line_faces; ++k) {
+    const int n = static_cast<int>(next());
+    for (int j = 0; j < n; ++j) next();
+  }
+  const int faces = static_cast<int>(next());
+  std::map<std::pair<int, int>, std::size_t> edge_of;
+  for (int k = 0; k < faces; ++k) {
+    const int n = static_cast<int>(next());
+    std::vector<int> face;
+    for (int j = 0; j < n; ++j) face.push_back(index(next()));
+    const int fi = static_cast<int>(m.faces.size());
+    for (int j = 0; j < n && n >= 2; ++j) {
+      const int a = face[static_cast<std::size_t>(j)], b = face[static_cast<std::size_t>((j + 1) % n)];
+      const auto key = std::minmax(a, b);
+      auto it = edge_of.find(key);
+      if (it == edge_of.end()) {
+        edge_of[key] = m.edges.size();
+        m.edges.push_back({key.first, key.second, {fi}});
+      } else {
+        m.edges[it->second].faces.push_back(fi);
+      }
+    }
+    m.faces.push_back(face);
+  }
+  if (i < tokens.size()) {
+    const int cylinders = static_cast<int>(next());
+    for (int k = 0; k < cylinders; ++k) {
+      const int a = index(next()), b = index(next());
+      m.cylinders.push_back({a, b, next()});
+    }
+  }
+  return m;
+}
+
+void HandEdgeSearch::set_image(const cv::Mat& gray, const vpCameraParameters& cam) {
+  cv::Mat half, smooth;
+  cv::pyrDown(gray, half);
+  cv::GaussianBlur(half, smooth, cv::Size(5, 5), 1.0);
+  cv::Sobel(smooth, gx_, CV_32F, 1, 0, 3);
+  cv::Sobel(smooth, gy_, CV_32F, 0, 1, 3);
+  px_ = cam.get_px() / 2;
+  py_ = cam.get_py() / 2;
+  u0_ = (cam.get_u0() - 0.5) / 2;
+  v0_ = (cam.get_v0() - 0.5) / 2;
+}
+
+double HandEdgeSearch::score(const vpHomogeneousMatrix& cMh) const {
+  if (gx_.empty()) return 0;
+  std::vector<cv::Point3d> c(model_.points.size());
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const cv::Point3d& p = model_.points[k];
+    c[k] = {cMh[0][0] * p.x + cMh[0][1] * p.y + cMh[0][2] * p.z + cMh[0][3],
+            cMh[1][0] * p.x + cMh[1][1] * p.y + cMh[1][2] * p.z + cMh[1][3],
+            cMh[2][0] * p.x + cMh[2][1] * p.y + cMh[2][2] * p.z + cMh[2][3]};
+  }
+  std::vector<char> visible(model_.faces.size(), 0);
+  for (std::size_t f = 0; f < model_.faces.size(); ++f) {
+    const auto& q = model_.faces[f];
+    if (q.size() < 3) continue;
+    const cv::Point3d n = (c[q[1]] - c[q[0]]).cross(c[q[2]] - c[q[1]]);
+    cv::Point3d centre(0, 0, 0);
+    for (int k : q) centre += c[k] * (1.0 / static_cast<double>(q.size()));
+    visible[f] = n.dot(centre) < 0;  // turned to the camera at the origin
+  }
+  double sum = 0;
+  int samples = 0;
+  const int W = gx_.cols, H = gx_.rows;
+  auto segment = [&](const cv::Point3d& A, const cv::Point3d& B) {
+    if (!(A.z > 0.02) || !(B.z > 0.02)) return;
+    const cv::Point2d a(u0_ + px_ * A.x / A.z, v0_ + py_ * A.y / A.z), b(u0_ + px_ * B.x / B.z, v0_ + py_ * B.y / B.z);
+    const cv::Point2d d = b - a;
+    const double len = std::hypot(d.x, d.y);
+    if (len < 1) return;
+    const cv::Point2d n(-d.y / len, d.x / len);
+    const int count = std::max(1, static_cast<int>(len / params_.sample_px));
+    for (int s = 0; s < count; ++s) {
+      const cv::Point2d q = a + d * ((s + 0.5) / count);
+      ++samples;
+      double best = 0;
+      for (int o = -1; o <= 1; ++o) {
+        const int x = static_cast<int>(std::lround(q.x + o * n.x)), y = static_cast<int>(std::lround(q.y + o * n.y));
+        if (x < 1 || y < 1 || x >= W - 1 || y >= H - 1) continue;
+        const double g = std::abs(gx_.at<float>(y, x) * n.x + gy_.at<float>(y, x) * n.y);
+        best = std::max(best, g);
+      }
+      sum += best / (best + params_.contrast);
+    }
+  };
+  for (const auto& e : model_.edges) {
+    bool seen = false;
+    for (int f : e.faces) seen = seen || visible[static_cast<std::size_t>(f)];
+    if (seen) segment(c[e.a], c[e.b]);
+  }
+  for (const auto& cy : model_.cylinders) {
+    const cv::Point3d A = c[cy.a], B = c[cy.b];
+    cv::Point3d u = B - A;
+    const double ul = std::sqrt(u.dot(u));
+    if (ul < 1e-9) continue;
+    u *= 1.0 / ul;
+    const cv::Point3d mid = (A + B) * 0.5;
+    cv::Point3d side = u.cross(mid);
+    const double sl = std::sqrt(side.dot(side));
+    if (sl < 1e-9) continue;
+    side *= cy.radius / sl;
+    segment(A + side, B + side);
+    segment(A - side, B - side);
+  }
+  return samples > 0 ? sum / samples : 0.0;
+}
+
+namespace {
+// cMh moved by t in the camera frame.
+vpHomogeneousMatrix shifted(const vpHomogeneousMatrix& M, double x, double y, double z) {
+  vpHomogeneousMatrix T = M;
+  T[0][3] += x;
+  T[1][3] += y;
+  T[2][3] += z;
+  return T;
+}
+// cMh turned about the hand's origin, about camera axis `axis` by a.
+vpHomogeneousMatrix turned(const vpHomogeneousMatrix& M, int axis, double a) {
+  vpThetaUVector tu(0, 0, 0);
+  tu[static_cast<unsigned>(axis)] = a;
+  const vpRotationMatrix R = vpRotationMatrix(tu) * M.getRotationMatrix();
+  return vpHomogeneousMatrix(M.getTranslationVector(), R);
+}
+}  // namespace
+
+double HandEdgeSearch::climb(vpHomogeneousMatrix& cMh, double start) const {
+  double best = start, step = params_.climb_step_m, rot = params_.climb_step_rad;
+  while (step >= params_.climb_min_m) {
+    vpHomogeneousMatrix best_M = cMh;
+    bool better = false;
+    for (int axis = 0; axis < 3; ++axis)
+      for (int sgn : {-1, 1}) {
+        const vpHomogeneousMatrix cand[2] = {
+            shifted(cMh, axis == 0 ? sgn * step : 0, axis == 1 ? sgn * step : 0, axis == 2 ? 2 * sgn * step : 0),
+            turned(cMh, axis, sgn * rot)};
+        for (const auto& M : cand) {
+          const double s = score(M);
+          if (s > best) {
+            best = s;
+            best_M = M;
+            better = true;
+          }
+        }
+      }
+    if (better) {
+      cMh = best_M;
+    } else {
+      step /= 2;
+      rot /= 2;
+    }
+  }
+  return best;
+}
+
+std::vector<HandEdgeSearch::Hypothesis> HandEdgeSearch::search(const vpHomogeneousMatrix& predicted) const {
+  const HandEdgeSearchParams& p = params_;
+  std::vector<Hypothesis> grid;
+  const int nxy = static_cast<int>(std::round(p.xy_half_m / p.xy_step_m)), nz = static_cast<int>(std::round(p.z_half_m / p.z_step_m));
+  for (int iz = -nz; iz <= nz; ++iz)
+    for (int iy = -nxy; iy <= nxy; ++iy)
+      for (int ix = -nxy; ix <= nxy; ++ix) {
+        const vpHomogeneousMatrix M = shifted(predicted, ix * p.xy_step_m, iy * p.xy_step_m, iz * p.z_step_m);
+        if (!(M[2][3] > 0.05)) continue;
+        grid.push_back({M, score(M)});
+      }
+  std::sort(grid.begin(), grid.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+  std::vector<Hypothesis> kept;
+  for (const Hypothesis& h : grid) {
+    if (static_cast<int>(kept.size()) >= p.keep) break;
+    bool apart = true;
+    for (const Hypothesis& k : kept) {
+      const double dx = h.cMh[0][3] - k.cMh[0][3], dy = h.cMh[1][3] - k.cMh[1][3], dz = h.cMh[2][3] - k.cMh[2][3];
+      apart = apart && std::sqrt(dx * dx + dy * dy + dz * dz) >= p.separation_m;
+    }
+    if (apart) kept.push_back(h);
+  }
+  for (Hypothesis& h : kept) h.score = climb(h.cMh, h.score);
+  std::sort(kept.begin(), kept.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+  return kept;
+}
+
+}  // namespace vsgrasp::hand
