@@ -141,27 +141,30 @@ TEST(FarApproach, AFixWhereNoBoxIsIsDrivenToThenAbandonedNeverTracking) {
   std::printf("distractor fix: nearest %.2f m, base still from %.1f s\n", r.nearest_base_to_fake, drove_until);
 }
 
-TEST(FarApproach, TheFarFixIsReadOnlyFromInitialisingFarKeypointsMessages) {
-  test::ServoWorld w;
-  w.wMo = vpHomogeneousMatrix(1.5, 0, 0.75, 0, 0, 0);
-  PoseInput p;
-  tracked_pose_t m = w.pose_msg(w.cMo(), "o", false);
-  m.status = tracked_pose_t::STATUS_INITIALISING;
-  m.pose = to_pose(w.cMo());
-  m.detector = "far-keypoints";
-  ASSERT_EQ(accept_tracked_pose(m, "o", "object", w.utime, 1000000, &p), "");
-  ASSERT_TRUE(p.far.has_value());
-  EXPECT_FALSE(p.tracking());
-  EXPECT_NEAR((*p.far)[2][3], w.cMo()[2][3], 1e-9);
-  // Another detector, or LOST, or TRACKING: no far fix.
-  for (int k = 0; k < 3; ++k) {
-    tracked_pose_t n = m;
-    n.source_utime = m.source_utime + 1000 * (k + 1);
-    if (k == 0) n.detector = "mbt-edge+klt";
-    if (k == 1) n.status = tracked_pose_t::STATUS_LOST;
-    if (k == 2) n.status = tracked_pose_t::STATUS_TRACKING;
-    ASSERT_EQ(accept_tracked_pose(n, "o", "object", w.utime, 1000000, &p), "");
-    EXPECT_FALSE(p.far.has_value()) << k;
+// Both far detectors (the keypoints' coarse fix and the texture search) are read alike.
+TEST(FarApproach, TheFarFixIsReadOnlyFromInitialisingFarDetectorMessages) {
+  for (const char* detector : {"far-keypoints", "far-texture"}) {
+    test::ServoWorld w;
+    w.wMo = vpHomogeneousMatrix(1.5, 0, 0.75, 0, 0, 0);
+    PoseInput p;
+    tracked_pose_t m = w.pose_msg(w.cMo(), "o", false);
+    m.status = tracked_pose_t::STATUS_INITIALISING;
+    m.pose = to_pose(w.cMo());
+    m.detector = detector;
+    ASSERT_EQ(accept_tracked_pose(m, "o", "object", w.utime, 1000000, &p), "") << detector;
+    ASSERT_TRUE(p.far.has_value()) << detector;
+    EXPECT_FALSE(p.tracking());
+    EXPECT_NEAR((*p.far)[2][3], w.cMo()[2][3], 1e-9);
+    // Another detector, or LOST, or TRACKING: no far fix.
+    for (int k = 0; k < 3; ++k) {
+      tracked_pose_t n = m;
+      n.source_utime = m.source_utime + 1000 * (k + 1);
+      if (k == 0) n.detector = "mbt-edge+klt";
+      if (k == 1) n.status = tracked_pose_t::STATUS_LOST;
+      if (k == 2) n.status = tracked_pose_t::STATUS_TRACKING;
+      ASSERT_EQ(accept_tracked_pose(n, "o", "object", w.utime, 1000000, &p), "");
+      EXPECT_FALSE(p.far.has_value()) << detector << " " << k;
+    }
   }
 }
 
@@ -178,17 +181,4 @@ TEST(FarApproach, AFixOffTheTablesPlaneOrAtTheWrongRangeIsNotDrivenTo) {
     EXPECT_EQ(r.sm->state(), S::STATE_ACQUIRE) << k << "\n" << r.log();
     EXPECT_GT(r.base_to_box(), 1.4) << k << ": the base drove towards a fix off the box's plane";
   }
-}
-
-TEST(FarApproach, TheTextureSearchsFixIsReadLikeTheKeypointsOne) {
-  test::ServoWorld w;
-  w.wMo = vpHomogeneousMatrix(1.5, 0, 0.75, 0, 0, 0);
-  PoseInput p;
-  tracked_pose_t m = w.pose_msg(w.cMo(), "o", false);
-  m.status = tracked_pose_t::STATUS_INITIALISING;
-  m.pose = to_pose(w.cMo());
-  m.detector = "far-texture";
-  ASSERT_EQ(accept_tracked_pose(m, "o", "object", w.utime, 1000000, &p), "");
-  ASSERT_TRUE(p.far.has_value());
-  EXPECT_FALSE(p.tracking());
 }

@@ -32,6 +32,21 @@ double angle_between(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b)
   const double c = vpColVector::dotProd(u, v) / (u.frobeniusNorm() * v.frobeniusNorm());
   return std::acos(std::clamp(c, -1.0, 1.0));
 }
+// The paper profile's box (just behind the near edge, across +-y_half, any
+// yaw) and light (0.35-1.5, elevation 29-69 deg, any azimuth, shadows), drawn
+// in this order from u() in [0, 1).
+template <class Draw>
+void draw_box_and_light(sim::Scenario& s, double y_half, Draw u) {
+  s.box_x = s.table_near_x + 0.04 + 0.08 * u();
+  s.box_y = -y_half + 2 * y_half * u();
+  s.box_yaw = 2 * M_PI * u();
+  s.light_intensity = 0.35 + 1.15 * u();
+  const double laz = 2 * M_PI * u(), lel = (29 + 40 * u()) * M_PI / 180;
+  s.light_direction[0] = std::cos(lel) * std::cos(laz);
+  s.light_direction[1] = std::cos(lel) * std::sin(laz);
+  s.light_direction[2] = std::sin(lel);
+  s.shadows = true;
+}
 }  // namespace
 
 // The texture search alone (find_far_texture), on views from 0.5-1.7 m
@@ -67,15 +82,7 @@ TEST(FarFix, TheTextureSearchFindsTheBoxFromAfarAndNotTheDistractor) {
   int searched = 0;
   for (int i = 0; i < bands_n * per_band; ++i) {
     sim::Scenario s;
-    s.box_x = s.table_near_x + 0.04 + 0.08 * U(rng);
-    s.box_y = -0.40 + 0.80 * U(rng);
-    s.box_yaw = 2 * M_PI * U(rng);
-    s.light_intensity = 0.35 + 1.15 * U(rng);
-    const double laz = 2 * M_PI * U(rng), lel = (29 + 40 * U(rng)) * M_PI / 180;
-    s.light_direction[0] = std::cos(lel) * std::cos(laz);
-    s.light_direction[1] = std::cos(lel) * std::sin(laz);
-    s.light_direction[2] = std::sin(lel);
-    s.shadows = true;
+    draw_box_and_light(s, 0.40, [&] { return U(rng); });
     const bool distractor = i % 3 != 0;
     if (distractor) {
       s.distractor = i % 3 == 1 ? sim_scenario_t::DISTRACTOR_BOX : sim_scenario_t::DISTRACTOR_CYLINDER;
@@ -176,15 +183,7 @@ TEST(FarFix, BeyondThePoseRangeTheFarFixPointsAtTheBox) {
   std::vector<double> detect_ms;
   for (int i = 0; i < views; ++i) {
     sim::Scenario s;
-    s.box_x = s.table_near_x + 0.04 + 0.08 * U(rng);
-    s.box_y = -0.35 + 0.70 * U(rng);
-    s.box_yaw = 2 * M_PI * U(rng);
-    s.light_intensity = 0.35 + 1.15 * U(rng);
-    const double laz = 2 * M_PI * U(rng), lel = (29 + 40 * U(rng)) * M_PI / 180;
-    s.light_direction[0] = std::cos(lel) * std::cos(laz);
-    s.light_direction[1] = std::cos(lel) * std::sin(laz);
-    s.light_direction[2] = std::sin(lel);
-    s.shadows = true;
+    draw_box_and_light(s, 0.35, [&] { return U(rng); });
     if (i % 2) {
       s.distractor = sim_scenario_t::DISTRACTOR_BOX;
       s.distractor_size[0] = s.distractor_size[1] = 0.05 + 0.04 * U(rng);
