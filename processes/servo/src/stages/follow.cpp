@@ -40,6 +40,11 @@ vpHomogeneousMatrix on_table(const vpHomogeneousMatrix& tMc, const vpHomogeneous
   return vpHomogeneousMatrix(t, R);
 }
 
+// What one gated pose did to the counts (stage 1's gate and stage 2's follow alike).
+void count_verdict(ObjectFollow::Verdict v, FollowCounts& counts) {
+  if (v == ObjectFollow::Verdict::Contradicted || v == ObjectFollow::Verdict::Reanchored) ++counts.contradicted;
+  if (v == ObjectFollow::Verdict::Reanchored) ++counts.reanchors;
+}
 }  // namespace
 
 bool follows_object(const ServoConfig& config, State state, Phase phase) {
@@ -63,14 +68,7 @@ std::optional<Transition> follow_object(const StageContext& c, GraspPlan& plan, 
   if (o.tracking() && o.source_utime > f.last_utime() && pose_problem(o, "object", c.now, k.stale_bound).empty()) {
     const vpHomogeneousMatrix tMc = c.kin.tMc(head_at(c, o.source_utime));
     const vpHomogeneousMatrix tMo = on_table(tMc, tMc * o.M, c.kin.tMc(plan.head_at_latch) * plan.cMo_latched);
-    switch (f.update(tMo, o.source_utime)) {
-      case ObjectFollow::Verdict::Contradicted: ++counts.contradicted; break;
-      case ObjectFollow::Verdict::Reanchored:
-        ++counts.contradicted;
-        ++counts.reanchors;
-        break;
-      default: break;
-    }
+    count_verdict(f.update(tMo, o.source_utime), counts);
   }
   if (f.contradicted()) return std::nullopt;
   const double moved = ObjectFollow::distance(f.tMo(), plan.tMo_reach_checked);
@@ -156,14 +154,7 @@ void gate_base_object(const StageContext& c, BaseApproachScratch& s, FollowCount
     s.follow.anchor(wMo, o.source_utime);
     return;
   }
-  switch (s.follow.update(wMo, o.source_utime)) {
-    case ObjectFollow::Verdict::Contradicted: ++counts.contradicted; break;
-    case ObjectFollow::Verdict::Reanchored:
-      ++counts.contradicted;
-      ++counts.reanchors;
-      break;
-    default: break;
-  }
+  count_verdict(s.follow.update(wMo, o.source_utime), counts);
 }
 
 std::string follow_contradiction(const ServoState& s, const ServoConfig& config, State state) {
