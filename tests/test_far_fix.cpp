@@ -47,6 +47,18 @@ void draw_box_and_light(sim::Scenario& s, double y_half, Draw u) {
   s.light_direction[2] = std::sin(lel);
   s.shadows = true;
 }
+// The scene's gray image with the scenario's sensor noise, undistorted as the
+// tracker undistorts it before the initialiser.
+template <class Sim, class Info, class Noise>
+cv::Mat render_undistorted(Sim& sim, const sim::Scenario& s, const Info& info, Noise& noise) {
+  sim::ImageEffects fx;
+  fx.noise_sigma = s.image_noise_sigma;
+  cv::Mat g, und;
+  cv::cvtColor(sim.renderer()->render(sim.world(), fx, noise), g, cv::COLOR_BGR2GRAY);
+  const cv::Mat K = (cv::Mat_<double>(3, 3) << info.K[0], 0, info.K[2], 0, info.K[4], info.K[5], 0, 0, 1);
+  cv::undistort(g, und, K, cv::Mat(std::vector<double>(info.distortion.begin(), info.distortion.end())));
+  return und;
+}
 }  // namespace
 
 // The texture search alone (find_far_texture), on views from 0.5-1.7 m
@@ -114,12 +126,7 @@ TEST(FarFix, TheTextureSearchFindsTheBoxFromAfarAndNotTheDistractor) {
     }
     Band& b = bands[band];
     ++b.views;
-    sim::ImageEffects fx;
-    fx.noise_sigma = s.image_noise_sigma;
-    cv::Mat g;
-    cv::cvtColor(sim.renderer()->render(sim.world(), fx, noise), g, cv::COLOR_BGR2GRAY);
-    cv::Mat K = (cv::Mat_<double>(3, 3) << info.K[0], 0, info.K[2], 0, info.K[4], info.K[5], 0, 0, 1), und;
-    cv::undistort(g, und, K, cv::Mat(std::vector<double>(info.distortion.begin(), info.distortion.end())));
+    const cv::Mat und = render_undistorted(sim, s, info, noise);
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<object::FarTextureCandidate> c = object::find_far_texture(und);
     total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -206,13 +213,7 @@ TEST(FarFix, BeyondThePoseRangeTheFarFixPointsAtTheBox) {
     if (u < 30 || u > 610 || v < 40 || v > 440) continue;  // the box in view
     Band& b = bands[band];
     ++b.views;
-    sim::ImageEffects fx;
-    fx.noise_sigma = s.image_noise_sigma;
-    cv::Mat g;
-    cv::cvtColor(sim.renderer()->render(sim.world(), fx, noise), g, cv::COLOR_BGR2GRAY);
-    // The tracker undistorts before the initialiser: so does the test.
-    cv::Mat K = (cv::Mat_<double>(3, 3) << info.K[0], 0, info.K[2], 0, info.K[4], info.K[5], 0, 0, 1), und;
-    cv::undistort(g, und, K, cv::Mat(std::vector<double>(info.distortion.begin(), info.distortion.end())));
+    const cv::Mat und = render_undistorted(sim, s, info, noise);
     if (std::getenv("VSGRASP_TEST_DUMP"))
       cv::imwrite(std::string(std::getenv("VSGRASP_TEST_DUMP")) + "/far_fix_" + std::to_string(i) + ".png", und);
     vpImage<unsigned char> I;
