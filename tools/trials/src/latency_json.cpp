@@ -19,23 +19,18 @@ void write_latency_json(std::ostream& os, const LoopLatency& latency, const std:
       "camera_render = capture to the simulator's hand-over to LCM (image metadata publish_wall_utime: render, "
       "lens, sensor, the scenario's image latency), camera_transport = the hand-over to the image on the bus";
   j["stages"] = Json::object();
-  for (const char* name : kLatencyStages) {
+  // One stage's figures (the camera split has no mean).
+  auto figures = [&](const char* name, bool with_mean) {
     const StageLatency s = latency.stage(name);
-    j["stages"][name] = {{"n", s.n},
-                         {"median_ms", rounded(s.median_ms, 3)},
-                         {"p99_ms", rounded(s.p99_ms, 3)},
-                         {"mean_ms", rounded(s.mean_ms, 3)},
-                         {"max_ms", rounded(s.max_ms, 3)}};
-  }
+    Json f = {{"n", s.n}, {"median_ms", rounded(s.median_ms, 3)}, {"p99_ms", rounded(s.p99_ms, 3)}};
+    if (with_mean) f["mean_ms"] = rounded(s.mean_ms, 3);
+    f["max_ms"] = rounded(s.max_ms, 3);
+    return f;
+  };
+  for (const char* name : kLatencyStages) j["stages"][name] = figures(name, true);
   // The camera stage's split, where the images carried the simulator's publish stamp.
   j["camera_split"] = Json::object();
-  for (const char* name : kCameraSplit) {
-    const StageLatency s = latency.stage(name);
-    j["camera_split"][name] = {{"n", s.n},
-                               {"median_ms", rounded(s.median_ms, 3)},
-                               {"p99_ms", rounded(s.p99_ms, 3)},
-                               {"max_ms", rounded(s.max_ms, 3)}};
-  }
+  for (const char* name : kCameraSplit) j["camera_split"][name] = figures(name, false);
   j["tracker_processing_ms_median"] = {{"hand", rounded(latency.tracker_processing_ms("hand"), 3)},
                                        {"object", rounded(latency.tracker_processing_ms("object"), 3)}};
   j["target_total_median_ms_below"] = 15.0;
