@@ -100,7 +100,7 @@ for s in "${SURFACES[@]}"; do
   files_json="$(for c in "${crashes[@]+"${crashes[@]}"}"; do printf '"%s",' "$c"; done | sed 's/,$//')"
   json_rows+=("$(printf '{"target": "%s", "seconds": %d, "runs": %s, "exec_per_s": %s, "seed_inputs": %d, "new_inputs": %d, "corpus_after": %d, "cov_seeds": %s, "cov_after": %s, "new_cov": %d, "features_seeds": %s, "features_after": %s, "peak_rss_mb": %s, "crashes": %d, "crash_inputs": [%s], "log": "%s"}' \
     "$s" "$SECONDS_EACH" "$runs" "$eps" "$seeds_n" "$new_units" "$corpus_n" "${cov0:-0}" "$cov" \
-    "$((cov - ${cov0:-0}))" "${ft0:-0}" "$ft" "$rss" "$ncrash" "$files_json" "$log")")
+    "$((cov - ${cov0:-0}))" "${ft0:-0}" "$ft" "$rss" "$ncrash" "$files_json" "${log#"$ROOT"/}")")
   md_rows+=("$(printf '| `%s` | %s | %s | %d + %d | %s -> %s (+%d) | %s |' "$s" "$runs" "$eps" "$seeds_n" "$new_units" \
     "${cov0:-0}" "$cov" "$((cov - ${cov0:-0}))" "$( [ "$ncrash" -eq 0 ] && echo 0 || echo "$ncrash (${kinds:-exit $rc})")")")
 done

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "vsgrasp/process/child_process.hpp"
+#include "vsgrasp/process/command_as_typed.hpp"
 #include "vsgrasp/process/shell_quote.hpp"
 
 using namespace vsgrasp::process;
@@ -169,6 +170,24 @@ TEST(ShellQuote, PlainWordsAsTheyAreTheRestInSingleQuotes) {
   for (const char* special : {"$HOME", "a;b", "a|b", "a>b", "~", "a*", "(x)", "`x`", "a\nb", "#x", "!x"})
     EXPECT_EQ(shell_quote(special).front(), '\'') << special;
   EXPECT_EQ(join_command({"/bin/echo", "a b", "c"}), "/bin/echo 'a b' c");
+}
+
+TEST(CommandAsTyped, PathsInsideTheWorkingFolderAreWrittenRelativeToIt) {
+  const std::string cwd = "/home/me/vsgrasp";
+  EXPECT_EQ(relative_word("/home/me/vsgrasp/build/bin/vsgrasp-trials", cwd), "build/bin/vsgrasp-trials");
+  EXPECT_EQ(relative_word("--out=/home/me/vsgrasp/build/runs/x", cwd), "--out=build/runs/x");
+  EXPECT_EQ(relative_word("/home/me/vsgrasp", cwd), ".");
+  EXPECT_EQ(relative_word("/home/me/vsgrasp/", cwd), "/home/me/vsgrasp/");  // the folder itself, as typed
+  EXPECT_EQ(relative_word("/home/me/vsgrasp-old/build", cwd), "/home/me/vsgrasp-old/build");  // not inside it
+  EXPECT_EQ(relative_word("/tmp/run", cwd), "/tmp/run");
+  EXPECT_EQ(relative_word("--trials", cwd), "--trials");
+  EXPECT_EQ(relative_word("--seed=11", cwd), "--seed=11");
+  EXPECT_EQ(relative_word("build/bin/x", cwd), "build/bin/x");
+  EXPECT_EQ(relative_word("/home/me/vsgrasp/x", "relative/cwd"), "/home/me/vsgrasp/x");  // no base: unchanged
+  EXPECT_EQ(command_as_typed({"/home/me/vsgrasp/build/bin/vsgrasp-fault-campaign", "--report-md",
+                              "/home/me/vsgrasp/docs/reliability/kill.md", "--out", "/tmp/a b"},
+                             cwd),
+            "build/bin/vsgrasp-fault-campaign --report-md docs/reliability/kill.md --out '/tmp/a b'");
 }
 
 TEST(ShellQuote, TheShellReadsTheQuotedWordsBack) {

@@ -35,7 +35,7 @@
 #include "vsgrasp/hand_tracker/hand_tracker.hpp"
 #include "vsgrasp/hand_tracker/roundel_detector.hpp"
 #include "vsgrasp/hand_tracker/roundel_plate_detector.hpp"
-#include "vsgrasp/process/shell_quote.hpp"
+#include "vsgrasp/process/command_as_typed.hpp"
 #include "vsgrasp/report/figures.hpp"
 #include "vsgrasp/report/json_report.hpp"
 #include "vsgrasp/vision/calibration_file.hpp"
@@ -199,7 +199,7 @@ int main(int argc, char** argv) {
   cv::setNumThreads(1);
   std::vector<std::string> words = {"build/bin/vsgrasp-hand-robustness-bench"};
   words.insert(words.end(), argv + 1, argv + argc);
-  const std::string cmdline = process::join_command(words);
+  const std::string cmdline = process::command_as_typed(words);
 
   const HandPlateLayout layout = load_hand_plate_layout(models + "/hand_plate.yaml");
   const camera_info_t camera = load_calibration(models + "/camera_bottom.yaml");

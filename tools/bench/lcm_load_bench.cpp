@@ -49,7 +49,7 @@
 #include "vsgrasp/lcm/lcm_node.hpp"
 #include "vsgrasp/netns_pair/netns_pair.hpp"
 #include "vsgrasp/process/child_process.hpp"
-#include "vsgrasp/process/shell_quote.hpp"
+#include "vsgrasp/process/command_as_typed.hpp"
 #include "vsgrasp/report/figures.hpp"
 #include "vsgrasp/report/json_report.hpp"
 #include "vsgrasp/vision/image_convert.hpp"
@@ -737,7 +737,7 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> words = {"build/bin/vsgrasp-lcm-load-bench"};
   words.insert(words.end(), argv + 1, argv + argc);
-  const std::string command = process::join_command(words);
+  const std::string command = process::command_as_typed(words);
   const std::string exe = self_exe();
   std::string source;
   base_frame(o.image, &source);

@@ -16,7 +16,7 @@
 #include "vsgrasp/fault_campaign/fault_report.hpp"
 #include "vsgrasp/fault_campaign/fault_trial.hpp"
 #include "vsgrasp/lcm/cli.hpp"
-#include "vsgrasp/process/shell_quote.hpp"
+#include "vsgrasp/process/command_as_typed.hpp"
 
 using namespace vsgrasp;
 using namespace vsgrasp::fault_campaign;
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   app.add_option("--json", json_file, "write the figures as JSON here");
   app.add_option("--timeout", base.trial_timeout_s, "wall seconds per grasp")->capture_default_str();
   if (int rc = parse_command_line(app, argc, argv, common, "vsgrasp-fault-campaign"); rc >= 0) return rc;
-  const std::string cmd = process::join_command(std::vector<std::string>(argv, argv + argc));
+  const std::string cmd = process::command_as_typed(argc, argv);
   ::mkdir(out.c_str(), 0755);
 
   const auto t0 = std::chrono::steady_clock::now();

@@ -22,7 +22,7 @@
 #include "vsgrasp/hostile/battery.hpp"
 #include "vsgrasp/lcm/cli.hpp"
 #include "vsgrasp/lcm/lcm_node.hpp"
-#include "vsgrasp/process/shell_quote.hpp"
+#include "vsgrasp/process/command_as_typed.hpp"
 #include "vsgrasp/report/figures.hpp"
 #include "vsgrasp/report/json_report.hpp"
 
@@ -30,17 +30,6 @@ using namespace vsgrasp;
 using namespace vsgrasp::hostile;
 
 namespace {
-
-// The command as typed, the program's path relative to the working folder
-// when it is inside it (build/bin/vsgrasp-hostile from the repository).
-std::string command_line(int argc, char** argv) {
-  std::string program = argv[0];
-  const std::string cwd = std::filesystem::current_path().string() + "/";
-  if (program.rfind(cwd, 0) == 0) program = program.substr(cwd.size());
-  std::vector<std::string> words = {program};
-  words.insert(words.end(), argv + 1, argv + argc);
-  return process::join_command(words);
-}
 
 std::string mib(long kb) { return report::figure_text(kb < 0 ? std::nan("") : kb / 1024.0, 1, "", "n/a"); }
 
@@ -200,5 +189,5 @@ int main(int argc, char** argv) {
   // A private URL unless one was given: the report must not disturb a running system.
   std::string url = common.lcm_url;
   if (app.count("--lcm-url") == 0) url = "udpm://239.255.76.67:" + std::to_string(21000 + getpid() % 20000) + "?ttl=0";
-  return report_mode(url, md, json, bin_dir, models_dir, command_line(argc, argv));
+  return report_mode(url, md, json, bin_dir, models_dir, process::command_as_typed(argc, argv));
 }

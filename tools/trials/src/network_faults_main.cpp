@@ -18,6 +18,7 @@
 #include "vsgrasp/base/log.hpp"
 #include "vsgrasp/base/shutdown.hpp"
 #include "vsgrasp/process/child_process.hpp"
+#include "vsgrasp/process/command_as_typed.hpp"
 #include "vsgrasp/process/shell_quote.hpp"
 #include "vsgrasp/trials/binaries.hpp"
 #include "vsgrasp/trials/network_fault_campaign.hpp"
@@ -92,7 +93,7 @@ int main(int argc, char** argv) {
     cmd << " --conditions ";
     for (std::size_t i = 0; i < only.size(); ++i) cmd << (i ? "," : "") << only[i];
   }
-  cmd << " --out " << out;
+  cmd << " --out " << process::shell_quote(process::relative_word(out, fs::current_path().string()));
 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<ConditionResult> results;
