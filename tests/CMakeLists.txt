@@ -109,12 +109,19 @@ vsgrasp_add_test(test_cao_composite SOURCES test_cao_composite.cpp LIBS vsgrasp_
 vsgrasp_add_test(test_object_autoinit SOURCES test_object_autoinit.cpp LIBS vsgrasp_object_tracker vsgrasp_sim_app vsgrasp_vision
   TIMEOUT 300)
 add_dependencies(test_object_autoinit vsgrasp_box_keypoints)
+# The object tracker's drift correction by its keypoints (keypoint_anchor.hpp).
+vsgrasp_add_test(test_keypoint_anchor SOURCES test_keypoint_anchor.cpp LIBS vsgrasp_object_tracker vsgrasp_sim_app vsgrasp_vision
+  TIMEOUT 300)
+add_dependencies(test_keypoint_anchor vsgrasp_box_keypoints)
 vsgrasp_add_test(test_far_fix SOURCES test_far_fix.cpp LIBS vsgrasp_object_tracker vsgrasp_sim_app vsgrasp_vision
   TIMEOUT 300)
 add_dependencies(test_far_fix vsgrasp_box_keypoints)
 # The hand mask of the object tracker (issue 17) on simulator renders.
 vsgrasp_add_test(test_object_hand_mask SOURCES test_object_hand_mask.cpp LIBS vsgrasp_object_tracker vsgrasp_sim_app vsgrasp_vision
   vsgrasp_robot_model TIMEOUT 300)
+# The object tracker's head motion prediction (issue 13) on the joints and on simulator renders.
+vsgrasp_add_test(test_object_tracker_head_motion SOURCES test_object_tracker_head_motion.cpp LIBS vsgrasp_object_tracker
+  vsgrasp_sim_app vsgrasp_vision vsgrasp_robot_model TIMEOUT 300)
 vsgrasp_add_test(test_viewer SOURCES test_viewer.cpp LIBS vsgrasp_viewer vsgrasp_grasp_offset vsgrasp_sim_scenario
   vsgrasp_robot_model vsgrasp_vision TIMEOUT 180)
 add_dependencies(test_viewer vsgrasp-viewer vsgrasp-sim vsgrasp-hand-tracker vsgrasp-object-tracker)
@@ -142,6 +149,7 @@ vsgrasp_add_test(test_trials_pose_safety SOURCES test_trials_pose_safety.cpp LIB
 vsgrasp_add_test(test_trials_object_error SOURCES test_trials_object_error.cpp LIBS vsgrasp_trials)
 vsgrasp_add_test(test_trials_disturb SOURCES test_trials_disturb.cpp LIBS vsgrasp_trials vsgrasp_sim_app)
 vsgrasp_add_test(test_trials_start SOURCES test_trials_start.cpp LIBS vsgrasp_trials vsgrasp_sim_app)
+vsgrasp_add_test(test_trials_hand_detector SOURCES test_trials_hand_detector.cpp LIBS vsgrasp_trials)
 add_dependencies(test_trials vsgrasp-trials vsgrasp-sim vsgrasp-hand-tracker vsgrasp-object-tracker vsgrasp-servo)
 vsgrasp_add_test(test_results SOURCES test_results.cpp LIBS vsgrasp_results vsgrasp_trials)
 vsgrasp_add_test(test_lcm_relay SOURCES test_lcm_relay.cpp LIBS vsgrasp_lcm_relay nlohmann_json::nlohmann_json TIMEOUT 120)

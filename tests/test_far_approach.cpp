@@ -182,3 +182,84 @@ TEST(FarApproach, AFixOffTheTablesPlaneOrAtTheWrongRangeIsNotDrivenTo) {
     EXPECT_GT(r.base_to_box(), 1.4) << k << ": the base drove towards a fix off the box's plane";
   }
 }
+
+namespace {
+int refused(const FarRun& r, FarRefusal why) {
+  return std::get<AcquireScratch>(r.sm->servo_state().scratch).far_refused[static_cast<std::size_t>(why)];
+}
+}  // namespace
+
+TEST(FarApproach, AFixBeyondWhatTheStartGivesOrUnderTheFloorIsRefusedAndCounted) {
+  // A textured patch on the box's plane 2.5 m ahead of the base (farther than
+  // the paper's start puts the box: beyond 2.2 m), and the box's own
+  // direction at a range that puts the fix's point 10 cm under the floor:
+  // neither is driven to, and each is counted under its reason.
+  for (int k = 0; k < 2; ++k) {
+    // (The second with the camera 1.25 m from the box, beyond the pose's
+    // reach: the fix's range, about 4 times that, stays under the 5 m the
+    // servo reads a far fix within.)
+    FarRun r(k == 0 ? -1.45 : -0.98, 0.0, 0.0);
+    const double start = r.base_to_box();
+    if (k == 0) {
+      r.wMfake = vpHomogeneousMatrix(r.world.base[0] + 2.5, r.world.wMo[1][3], r.world.wMo[2][3], 0, 0, 0);
+    } else {
+      const double cam_z = r.world.wMc()[2][3], box_z = r.world.wMo[2][3];
+      ASSERT_GT(cam_z, box_z);
+      r.range_scale = (cam_z + 0.03) / (cam_z - box_z);
+      const double d = r.world.cMo().getTranslationVector().frobeniusNorm();
+      ASSERT_GT(d, kPoseReach);
+      ASSERT_LT(r.range_scale * d, 4.9);
+    }
+    while (r.t() < 12 && r.sm->state() == S::STATE_ACQUIRE) r.cycle();
+    const AcquireScratch& s = std::get<AcquireScratch>(r.sm->servo_state().scratch);
+    EXPECT_EQ(r.sm->state(), S::STATE_ACQUIRE) << k << "\n" << r.log();
+    EXPECT_NEAR(r.base_to_box(), start, 0.02) << k << ": the base drove towards a refused fix";
+    EXPECT_FALSE(s.far_goal.has_value()) << k;
+    ASSERT_GT(s.far_fixes, 0) << k << ": no far fix was read";
+    const FarRefusal why = k == 0 ? FarRefusal::BeyondReach : FarRefusal::BelowFloor;
+    EXPECT_EQ(refused(r, why), s.far_fixes) << k;
+    std::printf("%s: %d far fixes read, %d refused\n", k == 0 ? "beyond 2.2 m" : "under the floor", s.far_fixes, refused(r, why));
+  }
+}
+
+TEST(FarApproach, OnlyFixesThatAgreeOnTheFloorWithinAFewCentimetresAreDrivenTo) {
+  // Fixes that jump by 12 cm from image to image on the box's plane, 1.6 m
+  // ahead (five points in turn across 0.48 m: textured patches, or a fix
+  // that wanders): no two consecutive ones agree, the base stays. Fixes
+  // alternating between two points 3 cm apart: the base drives towards them.
+  for (int k = 0; k < 2; ++k) {
+    FarRun r(-1.45, 0.0, 0.0);
+    const vpHomogeneousMatrix a(r.world.base[0] + 1.6, r.world.wMo[1][3], r.world.wMo[2][3], 0, 0, 0);
+    const double step = k == 0 ? 0.12 : 0.03;
+    const double start_to_a = std::hypot(a[0][3] - r.world.base[0], a[1][3] - r.world.base[1]);
+    // The point changes from one fix the servo reads to the next.
+    while (r.t() < 8 && r.sm->state() == S::STATE_ACQUIRE) {
+      const int image = std::get<AcquireScratch>(r.sm->servo_state().scratch).far_fixes;
+      const double dy = k == 0 ? (image % 5 - 2) * step : (image % 2) * step;
+      r.wMfake = vpHomogeneousMatrix(a[0][3], a[1][3] + dy, a[2][3], 0, 0, 0);
+      r.cycle();
+    }
+    EXPECT_EQ(r.sm->state(), S::STATE_ACQUIRE) << k << "\n" << r.log();
+    if (k == 0) {
+      EXPECT_GT(r.nearest_base_to_fake, start_to_a - 0.05) << "the base drove on fixes that do not agree";
+      EXPECT_FALSE(std::get<AcquireScratch>(r.sm->servo_state().scratch).far_goal.has_value());
+    } else {
+      EXPECT_LT(r.nearest_base_to_fake, start_to_a - 0.3) << "fixes within 3 cm did not make the base drive";
+    }
+    std::printf("fixes %.0f cm apart: the base came to %.2f m of them (from %.2f m)\n", step * 100, r.nearest_base_to_fake, start_to_a);
+  }
+}
+
+TEST(FarApproach, TheAcquireTransitionNamesTheFarFixesReadAndRefused) {
+  // The far approach from 1.45 m with one patch beyond 2.2 m seen first: the
+  // transition to BASE_APPROACH reports the fixes read and the refusals.
+  FarRun r(-1.45, 0.0, 0.0);
+  r.wMfake = vpHomogeneousMatrix(r.world.base[0] + 2.5, r.world.wMo[1][3], r.world.wMo[2][3], 0, 0, 0);
+  for (int i = 0; i < 20; ++i) r.cycle();
+  r.wMfake.reset();
+  ASSERT_TRUE(r.run_until(S::STATE_BASE_APPROACH, 40)) << r.log();
+  const std::string& why = r.sm->servo_state().transition_reason;
+  EXPECT_NE(why.find("far fixes: "), std::string::npos) << why;
+  EXPECT_NE(why.find("beyond 2.2 m"), std::string::npos) << why;
+  std::printf("%s\n", why.c_str());
+}

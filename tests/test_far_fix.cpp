@@ -285,3 +285,87 @@ TEST(FarFix, AttachedOnlyToTheInitialisingAnswerOfItsImage) {
     EXPECT_EQ(n.pose.translation[2], 0.0) << k;
   }
 }
+
+// Where the box is out of view (the robot 0.5-1.5 m from the table, turned 60
+// to 120 deg away from the box, the head at the search's pitch: the floor's
+// tiles, the wall, the table's legs and the distractor in view), the
+// texture search still scores textured patches; at the window's smallest
+// sizes they give ranges of 2.3-3.3 m, farther than the head's view of the
+// table can put the box. With far_max_distance (2.2 m) no far fix is beyond
+// it, each refusal is counted with its range, and the INITIALISING answer
+// names it; without the cap the same views give such fixes.
+TEST(FarFix, NoFarFixBeyondWhatTheHeadsViewOfTheTableGives) {
+  object::InitialiserParams uncapped;
+  uncapped.far_max_distance = 100;
+  auto kp = std::make_shared<object::KeypointInitialiser>();
+  auto old = std::make_shared<object::KeypointInitialiser>(uncapped);
+  kp->load(object::box_keypoints_path());
+  old->load(object::box_keypoints_path());
+  const sim::SimulatorOptions o = sim::options_for_models(source_path("models"), true);
+  sim::Simulator sim(o, {});
+  const camera_info_t info = sim::camera_info_of(o.camera_spec);
+  const vpCameraParameters cam(info.K[0], info.K[4], info.K[2], info.K[5]);
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> U(0, 1);
+  cv::RNG noise(13);
+  const int views = std::getenv("VSGRASP_FAR_VIEWS") ? std::atoi(std::getenv("VSGRASP_FAR_VIEWS")) : 12;
+  int fixes = 0, beyond = 0, refused_msgs = 0, old_fixes = 0, old_beyond = 0;
+  double farthest = 0, old_farthest = 0;
+  for (int i = 0; i < views; ++i) {
+    sim::Scenario s;
+    draw_box_and_light(s, 0.40, [&] { return U(rng); });
+    if (i % 2) {
+      s.distractor = sim_scenario_t::DISTRACTOR_BOX;
+      s.distractor_size[0] = s.distractor_size[1] = 0.05 + 0.04 * U(rng);
+      s.distractor_size[2] = 0.06 + 0.14 * U(rng);
+      s.distractor_x = s.table_near_x + 0.17 + 0.15 * U(rng);
+      s.distractor_y = s.box_y + (s.box_y > 0 ? -1 : 1) * (0.15 + 0.15 * U(rng));
+    }
+    const double d = 0.5 + U(rng) + (s.box_x - s.table_near_x), bearing = (U(rng) - 0.5) * 0.6;
+    s.robot_x = s.box_x - d * std::cos(bearing);
+    s.robot_y = s.box_y - d * std::sin(bearing);
+    const double away = (U(rng) > 0.5 ? 1 : -1) * (60 + 60 * U(rng)) * M_PI / 180;
+    s.robot_yaw = bearing + away;
+    s.start_joints = {{"HeadPitch", -0.30}, {"HeadYaw", (U(rng) - 0.5) * 0.8}};
+    sim.reset(s, static_cast<uint64_t>(500 + i));
+    const sim_truth_t t = sim.truth();
+    const vpHomogeneousMatrix truth = to_vp(t.wMc).inverse() * to_vp(t.wMo);
+    if (truth[2][3] > 0) {
+      const double u = cam.get_u0() + cam.get_px() * truth[0][3] / truth[2][3];
+      if (u > -40 && u < 680) continue;  // the box (nearly) in view: not this test's
+    }
+    vpImage<unsigned char> I;
+    vpImageConvert::convert(render_undistorted(sim, s, info, noise), I);
+    for (int k = 0; k < 2; ++k) {
+      object::KeypointInitialiser& ki = k == 0 ? *kp : *old;
+      if (ki.detect(I, cam)) continue;  // a pose where no box is: the other tests' business
+      const object::DetectReport& r = ki.last_report();
+      if (k == 0) {
+        tracked_pose_t m{};
+        m.status = tracked_pose_t::STATUS_INITIALISING;
+        m.reason = "looking for the object";
+        m.pose = identity_pose();
+        const bool attached = object::attach_far_fix(m, r);
+        EXPECT_EQ(attached, r.far.has_value());
+        if (!r.far && !r.far_refused.empty()) {
+          ++refused_msgs;
+          EXPECT_NE(m.reason.find("far fix refused: "), std::string::npos) << m.reason;
+        }
+      }
+      if (!r.far) continue;
+      const double range = r.far->getTranslationVector().frobeniusNorm();
+      (k == 0 ? fixes : old_fixes) += 1;
+      (k == 0 ? farthest : old_farthest) = std::max(k == 0 ? farthest : old_farthest, range);
+      if (range > 2.2) ++(k == 0 ? beyond : old_beyond);
+    }
+  }
+  const object::FarFixCounts& c = kp->far_counts();
+  std::printf("box out of view: capped %d far fixes (farthest %.2f m), %llu refused beyond 2.2 m, %llu within 0.9 m, %d answers "
+              "naming a refusal; uncapped %d far fixes, %d beyond 2.2 m (farthest %.2f m)\n",
+              fixes, farthest, static_cast<unsigned long long>(c.refused_far), static_cast<unsigned long long>(c.refused_near),
+              refused_msgs, old_fixes, old_beyond, old_farthest);
+  ASSERT_GT(old_beyond, 0) << "no view gave a fix beyond 2.2 m: the test does not exercise the cap";
+  EXPECT_EQ(beyond, 0);
+  EXPECT_GE(c.refused_far, static_cast<uint64_t>(old_beyond));
+  EXPECT_EQ(c.texture + c.keypoints, static_cast<uint64_t>(fixes));
+}

@@ -50,13 +50,14 @@ servo_status_t servo(double t, int8_t state, const char* name) {
   return m;
 }
 
-sim_status_t sim_at(double t, int64_t stale, int64_t late, int64_t watchdog, double rtf) {
+sim_status_t sim_at(double t, int64_t stale, int64_t late, int64_t watchdog, double rtf, int64_t lockstep = 0) {
   sim_status_t m{};
   m.utime = static_cast<int64_t>(t * kSec);
   m.stale_commands = stale;
   m.late_commands = late;
   m.watchdog_stops = watchdog;
   m.real_time_factor = rtf;
+  m.lockstep_timeouts = lockstep;
   return m;
 }
 }  // namespace
@@ -131,19 +132,19 @@ TEST(TrialRecorderFaults, CountersOverTheTrialHoldsAndRealTimeFactor) {
   spec.mode = "pbvs";
   TrialRecorder r(spec, RecorderLimits{});
   r.start(10 * kSec);
-  r.set_sim_baseline(sim_at(10, 4, 2, 7, 0.9));  // what earlier trials of the job left
-  r.on_sim_status(sim_at(10.1, 4, 2, 7, 0.9));
+  r.set_sim_baseline(sim_at(10, 4, 2, 7, 0.9, 3));  // what earlier trials of the job left
+  r.on_sim_status(sim_at(10.1, 4, 2, 7, 0.9, 3));
   r.on_servo_status(servo(10.1, S::STATE_ACQUIRE, "ACQUIRE"));
-  r.on_sim_status(sim_at(10.2, 5, 2, 7, 0.9));  // one in ACQUIRE (the head sweep)
+  r.on_sim_status(sim_at(10.2, 5, 2, 7, 0.9, 3));  // one in ACQUIRE (the head sweep)
   r.on_servo_status(servo(11.0, S::STATE_HOLD, "HOLD"));
-  r.on_sim_status(sim_at(11.2, 5, 3, 8, 1.1));
+  r.on_sim_status(sim_at(11.2, 5, 3, 8, 1.1, 5));
   r.on_servo_status(servo(11.5, S::STATE_ACQUIRE, "ACQUIRE"));
   r.on_servo_status(servo(12.0, S::STATE_HOLD, "HOLD"));
   r.on_servo_status(servo(12.25, S::STATE_ACQUIRE, "ACQUIRE"));
   // The simulator restarted: its counters start again, the record goes on.
   r.on_sim_status(sim_at(12.5, 0, 0, 0, 1.0));
   r.on_servo_status(servo(12.55, S::STATE_BASE_APPROACH, "BASE_APPROACH"));
-  r.on_sim_status(sim_at(12.6, 1, 0, 1, 1.0));
+  r.on_sim_status(sim_at(12.6, 1, 0, 1, 1.0, 1));
   const TrialRecord& t = r.record();
   EXPECT_EQ(format_stale_by_state(t), "ACQUIRE:1;BASE_APPROACH:1");
   EXPECT_EQ(stale_in_vision_states(t), 1);
@@ -155,6 +156,7 @@ TEST(TrialRecorderFaults, CountersOverTheTrialHoldsAndRealTimeFactor) {
   EXPECT_EQ(t.stale_commands, 2);
   EXPECT_EQ(t.late_commands, 1);
   EXPECT_EQ(t.watchdog_stops, 2);
+  EXPECT_EQ(t.lockstep_timeouts, 3);  // 2 before the restart, 1 after
   EXPECT_NEAR(t.real_time_factor, (0.9 + 0.9 + 1.1 + 1.0 + 1.0) / 5, 1e-9);
 }
 
@@ -284,7 +286,7 @@ TEST(FaultedTrialProcess, FivePercentLossEndToEnd) {
   ASSERT_EQ(rows.size(), 1u) << p.output();
   const CsvRow& r = rows[0];
   EXPECT_EQ(r.at("harness_error"), "0") << r.at("failure_cause");
-  for (const char* k : {"holds", "stale_commands", "late_commands", "watchdog_stops"}) {
+  for (const char* k : {"holds", "stale_commands", "late_commands", "watchdog_stops", "lockstep_timeouts"}) {
     ASSERT_TRUE(r.count(k)) << k;
     EXPECT_FALSE(r.at(k).empty()) << k;
     EXPECT_GE(std::stoll(r.at(k)), 0) << k;

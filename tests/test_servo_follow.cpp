@@ -110,13 +110,12 @@ struct Follow {
   std::vector<std::string> transitions;
   int commands_on_contradicted = 0;
 
-  explicit Follow(bool latch) {
+  explicit Follow(bool latch, ServoConfig cfg = {}) {
     const GraspOffset offset = test::taught_offset_in(world);
     test::ServoWorld fresh;
     fresh.wMo = world.wMo;
     fresh.base << -0.30, 0.12, 0.15;
     world = fresh;
-    ServoConfig cfg;
     cfg.latch_object = latch;
     sm = std::make_unique<ServoStateMachine>(test::pepper_model(), cfg, offset);
     servo_control_t c{};
@@ -124,12 +123,16 @@ struct Follow {
     EXPECT_EQ(sm->on_control(c, world.utime), "");
   }
   // One cycle; `seen` replaces the tracker's object pose (the camera frame).
+  // arm_blocked: the arm does not move whatever the law commands (a joint held off its limit).
+  bool arm_blocked = false;
   ServoCycle cycle(const vpHomogeneousMatrix* seen = nullptr) {
     sm->on_robot_state(world.state(), world.utime);
     sm->on_object_pose(seen ? world.pose_msg(*seen, "o", true) : world.object_pose(), world.utime);
     sm->on_hand_pose(world.hand_pose(), world.utime);
     ServoCycle cy = sm->step(world.utime, world.utime);
-    world.apply(cy.commands);
+    ServoCommands applied = cy.commands;
+    if (arm_blocked) applied.arm.setZero();
+    world.apply(applied);
     if (cy.transitioned) transitions.push_back(cy.status.state_name + ": " + cy.status.transition_reason);
     return cy;
   }
@@ -345,3 +348,45 @@ TEST(ServoFollow, ABoxPushedInStage1IsFollowedWithoutHold) {
 }
 
 }  // namespace
+
+// An Approach whose law gets no motion (the arm blocked: in the simulator,
+// RShoulderRoll held in the joint-limit avoidance's zone after a push towards
+// the body) stops within about approach_stall_time, not at ARM_SERVO's 60 s
+// time-out: a re-approach when the followed box has moved since the look,
+// FAILED with the reason when nothing can be gained (the box latched, or
+// where it was looked at).
+TEST(ServoFollow, AnApproachWithoutProgressIsApproachedAgainOrFailsAtOnce) {
+  const ServoConfig k;
+  for (int which = 0; which < 3; ++which) {
+    const bool latch = which == 0, pushed = which == 2;
+    Follow f(latch);
+    ASSERT_TRUE(f.run_until(S::STATE_ARM_SERVO, 15 * 90)) << which << "\n" << f.log();
+    ASSERT_EQ(f.sm->servo_state().phase(), Phase::Approach);
+    f.cycle();
+    f.arm_blocked = true;
+    const int64_t t0 = f.world.utime;
+    if (pushed) f.push(0.0, 0.02, 0.10);  // 2 cm towards the body: within the arm's reach
+    ServoCycle cy = f.cycle();
+    for (int i = 0; i < 15 * 10 && f.sm->state() == S::STATE_ARM_SERVO; ++i) cy = f.cycle();
+    const double t = static_cast<double>(f.world.utime - t0) * 1e-6;
+    EXPECT_GT(t, k.approach_stall_time - 0.1) << which << "\n" << f.log();
+    EXPECT_LT(t, k.approach_stall_time + 2.5) << which << "\n" << f.log();
+    EXPECT_TRUE(zero(cy.commands)) << which;
+    const std::string& last = f.transitions.back();
+    EXPECT_NE(last.find("no progress in Approach"), std::string::npos) << which << "\n" << f.log();
+    EXPECT_NE(last.find("deg from its limit"), std::string::npos) << last;
+    if (!pushed) {
+      EXPECT_EQ(f.sm->state(), S::STATE_FAILED) << which << "\n" << f.log();
+      EXPECT_NE(last.find(latch ? "latched" : "since the look"), std::string::npos) << last;
+      EXPECT_NE(f.sm->servo_state().failure_reason.find("no progress in Approach"), std::string::npos);
+      continue;
+    }
+    ASSERT_EQ(f.sm->state(), S::STATE_BASE_APPROACH) << f.log();
+    EXPECT_NE(last.find("re-approach 1"), std::string::npos) << last;
+    // The arm free again: the re-approach grasps the box where it is.
+    f.arm_blocked = false;
+    ASSERT_TRUE(f.run_until(S::STATE_DONE, 15 * 120)) << state_name(f.sm->state()) << "\n" << f.log();
+    EXPECT_TRUE(f.world.grasped);
+    EXPECT_EQ(f.sm->servo_state().run.follow.reapproaches, 1u);
+  }
+}

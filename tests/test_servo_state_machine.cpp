@@ -249,6 +249,104 @@ TEST(ServoStateMachine, HoldInTheDescentIsNotAContact) {
   EXPECT_NE(f.transitions.back().find("stage 2 converged"), std::string::npos) << f.log();
 }
 
+// The paper's gains (l0 0.06, l0' 3, linf 0.1) descend at about 1 mm/s at
+// 12 mm of error: slower than descent_progress (0.5 mm) per contact_time
+// (0.4 s). That steady descent is not the palm resting on the box; an arm
+// that the law commands down and that does not move is, once the law has
+// commanded stall_margin times descent_progress in vain. Without that
+// margin (stall_margin 0: contact_time alone) the slow descent reads as a
+// contact 12 mm above its target.
+TEST(ServoStateMachine, ASlowLawDescendingSteadilyIsNotAContactAndABlockedOneIs) {
+  for (const double margin : {0.0, ServoConfig{}.stall_margin}) {
+    SCOPED_TRACE("stall_margin " + std::to_string(margin));
+    ServoConfig cfg;
+    cfg.arm_gain = AdaptiveGainParams{0.06, 0.1, 3.0};
+    cfg.handover_distance = 0;   // ARM_PREPARE's moves to the pre-grasp pose: a short Approach
+    cfg.approach_height = 0.02;  // a short descent to 12 mm
+    cfg.arm_timeout = 200;
+    cfg.stall_margin = margin;
+    Fixture f(ServoMode::Pbvs, cfg);
+    f.start();
+    ASSERT_TRUE(f.run_until(S::STATE_ARM_SERVO, 15 * 90)) << state_name(f.sm->state()) << "\n" << f.log();
+    ServoCycle cy = f.cycle();
+    for (int i = 0; i < 15 * 120 && f.sm->state() == S::STATE_ARM_SERVO &&
+                    !(f.sm->servo_state().phase() == Phase::Descent && cy.status.error_translation < 0.0125 &&
+                      cy.status.error[2] > 0.005);
+         ++i)
+      cy = f.cycle();
+    ASSERT_EQ(f.sm->servo_state().phase(), Phase::Descent) << f.log();
+    ASSERT_GT(cy.status.error[2], 0.005) << "the hand above its target";
+    ASSERT_LT(cy.status.gain, 0.1) << "the paper's gain";
+    // The free descent from 12.5 mm to 6 mm takes about 8 s, within stall_translation from 12 mm.
+    const int64_t t0 = f.world.utime;
+    for (int i = 0; i < 15 * 30 && f.sm->state() == S::STATE_ARM_SERVO && cy.status.error_translation > 0.006; ++i)
+      cy = f.cycle();
+    if (margin == 0) {
+      EXPECT_EQ(f.sm->state(), S::STATE_GRASP) << f.log();
+      EXPECT_NE(f.transitions.back().find("resting on the object's top"), std::string::npos) << f.log();
+      EXPECT_GT(cy.status.error_translation, 0.010) << f.log();
+      continue;
+    }
+    EXPECT_EQ(f.sm->state(), S::STATE_ARM_SERVO) << f.log();
+    EXPECT_LE(cy.status.error_translation, 0.006) << f.log();
+    EXPECT_GT(static_cast<double>(f.world.utime - t0) * 1e-6, 3.0) << "a slow law";
+    ASSERT_EQ(f.sm->servo_state().phase(), Phase::Descent) << f.log();
+    // The arm blocked (the palm on the box's top): the law commands descent, none comes.
+    const int64_t blocked = f.world.utime;
+    for (int i = 0; i < 15 * 20 && f.sm->state() == S::STATE_ARM_SERVO; ++i) {
+      f.sm->on_robot_state(f.world.state(), f.world.utime);
+      f.sm->on_object_pose(f.world.object_pose(), f.world.utime);
+      f.sm->on_hand_pose(f.world.hand_pose(), f.world.utime);
+      cy = f.sm->step(f.world.utime, f.world.utime);
+      if (cy.transitioned) f.transitions.push_back(cy.status.state_name + ": " + cy.status.transition_reason);
+      ServoCommands stopped = cy.commands;
+      stopped.arm.setZero();
+      f.world.apply(stopped);
+    }
+    ASSERT_EQ(f.sm->state(), S::STATE_GRASP) << f.log();
+    EXPECT_NE(f.transitions.back().find("resting on the object's top"), std::string::npos) << f.log();
+    // At 6 mm and lambda 0.075 the law needs about 1.2 s per descent_progress:
+    // the contact is read after stall_margin of them (3.5 s), not after
+    // contact_time; GRASP follows once aligned (or after contact_settle_time).
+    const double to_grasp = static_cast<double>(f.world.utime - blocked) * 1e-6;
+    EXPECT_GT(to_grasp, 2.5) << f.log();
+    EXPECT_LT(to_grasp, 3.5 + cfg.contact_settle_time + 1.0) << f.log();
+  }
+}
+
+// The kinematic world with the servo's own schedule: an arm blocked in the
+// descent reads as a contact within contact_time, as before the slow law's
+// rule (the window the law needs is far shorter there).
+TEST(ServoStateMachine, TheServosScheduleReadsABlockedDescentAsAContactAtOnce) {
+  Fixture f;
+  f.start();
+  ASSERT_TRUE(f.run_until(S::STATE_ARM_SERVO, 15 * 90)) << state_name(f.sm->state()) << "\n" << f.log();
+  ServoCycle cy = f.cycle();
+  for (int i = 0; i < 15 * 30 && f.sm->state() == S::STATE_ARM_SERVO &&
+                  !(f.sm->servo_state().phase() == Phase::Descent && cy.status.error_translation < 0.008 &&
+                    cy.status.error[2] > 0.003);
+       ++i)
+    cy = f.cycle();
+  ASSERT_EQ(f.sm->servo_state().phase(), Phase::Descent) << f.log();
+  const int64_t blocked = f.world.utime;
+  int64_t contact = 0;
+  for (int i = 0; i < 15 * 5 && f.sm->state() == S::STATE_ARM_SERVO; ++i) {
+    f.sm->on_robot_state(f.world.state(), f.world.utime);
+    f.sm->on_object_pose(f.world.object_pose(), f.world.utime);
+    f.sm->on_hand_pose(f.world.hand_pose(), f.world.utime);
+    cy = f.sm->step(f.world.utime, f.world.utime);
+    if (cy.transitioned) f.transitions.push_back(cy.status.state_name + ": " + cy.status.transition_reason);
+    if (contact == 0 && std::get<ArmServoScratch>(f.sm->servo_state().scratch).contact_since != 0) contact = f.world.utime;
+    ServoCommands stopped = cy.commands;
+    stopped.arm.setZero();
+    f.world.apply(stopped);
+  }
+  ASSERT_NE(contact, 0) << f.log();
+  const double to_contact = static_cast<double>(contact - blocked) * 1e-6;
+  EXPECT_GT(to_contact, ServoConfig{}.contact_time - 0.1) << f.log();
+  EXPECT_LT(to_contact, ServoConfig{}.contact_time + 0.15) << f.log();
+}
+
 TEST(ServoStateMachine, EveryFailurePathEndsInASafeStop) {
   // STOP and ABORT from any running state; per-state time-out; missing grasp offset.
   for (int which = 0; which < 3; ++which) {

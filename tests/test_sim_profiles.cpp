@@ -5,6 +5,8 @@
 // box and is drawn, and the shadows are real shadows.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <opencv2/imgproc.hpp>
 
 #include "sim_fixtures.hpp"
@@ -177,14 +179,22 @@ TEST(SimProfiles, AnUnknownProfileIsRefused) {
 }
 
 // Capture at t, publication at t + L (sim time), every 1/fps; options win.
+// The SIM_TRUTH published with an image is the world of its capture.
 TEST(SimProfiles, LatencyAndFrameRateFollowTheProfileAtReset) {
   struct Frame {
     int64_t published, captured;
   };
   std::vector<Frame> frames;
+  std::vector<sim_truth_t> truths;
+  std::vector<std::pair<int64_t, pose_t>> cameras;  // the true camera at each step's start
   SimOutputs out;
-  out.truth = [&](const sim_truth_t& t) { frames.push_back({t.utime, t.frame_utime}); };
+  Simulator* running = nullptr;
+  out.truth = [&](const sim_truth_t& t) {
+    frames.push_back({running->utime(), t.frame_utime});
+    truths.push_back(t);
+  };
   Simulator sim(options(false), out);
+  running = &sim;
   EXPECT_EQ(sim.fps(), 15.0);
   EXPECT_EQ(sim.latency(), 0.0);
   sim_scenario_t m = unset_scenario_message(true);
@@ -195,9 +205,36 @@ TEST(SimProfiles, LatencyAndFrameRateFollowTheProfileAtReset) {
   EXPECT_EQ(sim.latency(), L);
   EXPECT_GE(L, 0.12);
   frames.clear();
+  truths.clear();
   const int64_t start = sim.utime();
-  for (int i = 0; i < 240; ++i) sim.step();  // 1 s
+  // The head turns, so that the camera of each instant differs.
+  joint_command_t head;
+  head.num_joints = 1;
+  head.name = {"HeadYaw"};
+  head.velocity = {0.3};
+  std::map<int64_t, Eigen::Isometry3d> camera_at;  // the true camera at each step's start (a capture's instant)
+  const std::string camera_link = options(false).camera_spec.link;
+  for (int i = 0; i < 240; ++i) {  // 1 s
+    head.utime = head.source_utime = sim.utime();
+    sim.on_head_command(head);
+    camera_at[sim.utime()] = sim.world().link_pose(camera_link);
+    sim.step();
+  }
   ASSERT_GE(frames.size(), 7u);
+  ASSERT_EQ(truths.size(), frames.size());
+  int compared = 0;
+  for (const sim_truth_t& t : truths) {
+    EXPECT_EQ(t.utime, t.frame_utime);  // the world of the capture instant
+    const auto it = camera_at.find(t.frame_utime);
+    if (it == camera_at.end()) continue;  // captured at the reset, before the loop
+    const Eigen::Vector3d p(t.wMc.translation[0], t.wMc.translation[1], t.wMc.translation[2]);
+    EXPECT_LT((p - it->second.translation()).norm(), 1e-9);
+    const Eigen::Quaterniond q(t.wMc.quaternion[0], t.wMc.quaternion[1], t.wMc.quaternion[2], t.wMc.quaternion[3]);
+    EXPECT_LT(q.angularDistance(Eigen::Quaterniond(it->second.rotation())), 1e-6)
+        << "the camera of the capture, not of the publication " << L << " s later";
+    ++compared;
+  }
+  EXPECT_GE(compared, 6);
   EXPECT_EQ(frames.front().captured, start);  // the first image is captured at the reset
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const double delay = (frames[i].published - frames[i].captured) * 1e-6;

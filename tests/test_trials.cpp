@@ -440,6 +440,9 @@ TEST(Writers, SummaryJsonParsesWithEveryFieldAndValue) {
   EXPECT_EQ(c.at("keep_logs"), false);
   EXPECT_EQ(c.at("simulator"), "lockstep");
   EXPECT_TRUE(c.at("faults").is_array() && c.at("faults").empty());
+  EXPECT_EQ(c.at("profile"), "lab");
+  EXPECT_EQ(c.at("start"), "lab");  // no --start: the profile's own
+  EXPECT_EQ(c.at("disturb"), "");
   EXPECT_NE(c.at("success_criterion").get<std::string>().find("OUTCOME_SUCCESS"), std::string::npos);
 
   EXPECT_EQ(j.at("campaign"), nlohmann::json::parse(R"j({"planned": 4, "completed": 4, "interrupted": false,
@@ -531,6 +534,18 @@ TEST(Writers, MarkdownTables) {
   EXPECT_NE(md.find("![plots/a.png](plots/a.png)"), std::string::npos);
   EXPECT_NE(md.find("1 trial(s) could not be run"), std::string::npos);
   EXPECT_EQ(format_rate(0, 0), "-");
+  EXPECT_NE(md.find("World: profile lab, start lab's own, disturbances none, servo settings vsgrasp-servo's servo.yaml."),
+            std::string::npos)
+      << md;
+  o.profile = "paper";
+  o.start = "lab";
+  o.disturb = "push";
+  o.servo_config = "follow.yaml";
+  std::ostringstream os2;
+  write_summary_markdown(os2, o, {}, CampaignInfo{0, 0, false, 0, "now"}, {});
+  EXPECT_NE(os2.str().find("World: profile paper, start lab, disturbances push, servo settings follow.yaml."),
+            std::string::npos)
+      << os2.str();
 }
 
 TEST(Gnuplot, TerminalChoiceAndScripts) {

@@ -2,6 +2,10 @@ add_library(vsgrasp_object_tracker src/model_files.cpp src/object_tracker.cpp sr
   src/keypoint_file.cpp src/far_fix.cpp src/far_texture.cpp)
 # The hand mask: the hand's silhouette from the robot model, and the hand pose of each image.
 target_sources(vsgrasp_object_tracker PRIVATE src/hand_silhouette.cpp src/hand_pose_match.cpp)
+# The camera's motion between images from the head's and the base's joints (the box's pose predicted through it).
+target_sources(vsgrasp_object_tracker PRIVATE src/head_motion_prediction.cpp)
+# The drift correction: the keypoints' pose every so many frames (keypoint_anchor.hpp).
+target_sources(vsgrasp_object_tracker PRIVATE src/keypoint_anchor.cpp)
 # The box's keypoint learning data is made at build time (tools/learn_box, target
 # vsgrasp_box_keypoints) into the build tree's generated models folder
 # (cmake/install.cmake names it in vsgrasp-data-paths.txt, and installs the file

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <ctime>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <opencv2/core.hpp>
@@ -99,8 +100,11 @@ int main(int argc, char** argv) {
   app.add_flag("--mbt-no-coarse", no_coarse, "mbt: ViSP from the prediction alone, no edge-agreement search first");
   app.add_option("--mbt-keep", mp.search.keep, "mbt: hypotheses of the coarse search tracked finely")->capture_default_str();
   app.add_option("--mbt-min-agreement", mp.min_edge_agreement, "mbt: edge agreement below which the pose is LOST")->capture_default_str();
-  std::string dump;
+  std::string dump, json_file;
   app.add_option("--dump", dump, "write the images a detector missed in the working range to this folder");
+  app.add_option("--json", json_file,
+                 "write the JSON to this file instead of standard output (ViSP prints its degenerate cases, \"the "
+                 "image of the straight line is a point\", on standard output too)");
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(1);
 
@@ -458,6 +462,15 @@ int main(int argc, char** argv) {
   out["working_range"] =
       "0.2 to 0.6 m, tilt up to 60 deg, every roundel in the image and not hidden by the arm; clean, noise, blur, low "
       "light (no occluder)";
-  report::write_json(std::cout, out);
+  if (json_file.empty()) {
+    report::write_json(std::cout, out);
+    return 0;
+  }
+  std::ofstream f(json_file);
+  report::write_json(f, out);
+  if (!f) {
+    std::fprintf(stderr, "vsgrasp-hand-bench: cannot write %s\n", json_file.c_str());
+    return 2;
+  }
   return 0;
 }

@@ -31,8 +31,9 @@ PROFILES="lab,paper"
 # The seeds of every row: trial i of every group uses SEED + i.
 SEED=1000
 LATENCY_TRIALS=3
-# Table 1's ARM_SERVO time-out (s of sim time), instead of the servo's 60.
-SWEEP_ARM_TIMEOUT=150
+# Table 1's ARM_SERVO time-out (s of sim time), instead of the servo's 60: at
+# linf 0.02 the Approach alone takes about 90 s, the descent as long again.
+SWEEP_ARM_TIMEOUT=300
 
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -109,8 +110,8 @@ if [ "$PAGE_ONLY" = 0 ]; then
   fi
   if wanted table1; then
     # The paper's gains keep lambda between 0.02 and 0.1 per second: from the
-    # few centimetres ARM_SERVO starts with, the error needs about a minute to
-    # reach a millimetre, past the servo's 60 s ARM_SERVO time-out. The sweep
+    # few centimetres ARM_SERVO starts with, the error needs one to four minutes
+    # to reach a millimetre, past the servo's 60 s ARM_SERVO time-out. The sweep
     # gives ARM_SERVO SWEEP_ARM_TIMEOUT s (a copy of servo.yaml with arm_timeout
     # set, in the campaign's folder) and each trial the time to use it.
     mkdir -p "$RUNS"

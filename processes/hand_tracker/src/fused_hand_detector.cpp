@@ -70,7 +70,9 @@ tracked_pose_t FusedHandDetector::fuse(tracked_pose_t roundel, const std::functi
     m.reason = "roundels: " + roundel.reason + "; model-based: " + m.reason;
   }
   m.detector = "fused:mbt";
-  m.nmarkers = roundel.nmarkers;
+  // The roundels seen (fewer than four): nmarkers counts the array LCM encodes.
+  m.markers = roundel.markers;
+  m.nmarkers = static_cast<int32_t>(m.markers.size());
   return m;
 }
 

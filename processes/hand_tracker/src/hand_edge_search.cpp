@@ -88,7 +88,9 @@ void HandEdgeSearch::set_image(const cv::Mat& gray, const vpCameraParameters& ca
   v0_ = (cam.get_v0() - 0.5) / 2;
 }
 
-double HandEdgeSearch::score(const vpHomogeneousMatrix& cMh) const {
+double HandEdgeSearch::score(const vpHomogeneousMatrix& cMh) const { return score_on(cMh, params_.sample_px); }
+
+double HandEdgeSearch::score_on(const vpHomogeneousMatrix& cMh, double sample_px) const {
   if (gx_.empty()) return 0;
   std::vector<cv::Point3d> c(model_.points.size());
   for (std::size_t k = 0; k < c.size(); ++k) {
@@ -116,7 +118,7 @@ double HandEdgeSearch::score(const vpHomogeneousMatrix& cMh) const {
     const double len = std::hypot(d.x, d.y);
     if (len < 1) return;
     const cv::Point2d n(-d.y / len, d.x / len);
-    const int count = std::max(1, static_cast<int>(len / params_.sample_px));
+    const int count = std::max(1, static_cast<int>(len / sample_px));
     for (int s = 0; s < count; ++s) {
       const cv::Point2d q = a + d * ((s + 0.5) / count);
       ++samples;
@@ -162,6 +164,14 @@ vpHomogeneousMatrix shifted(const vpHomogeneousMatrix& M, double x, double y, do
   return T;
 }
 // cMh turned about the hand's origin, about camera axis `axis` by a.
+double translation_distance_m(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b) {
+  const double dx = a[0][3] - b[0][3], dy = a[1][3] - b[1][3], dz = a[2][3] - b[2][3];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+double rotation_distance_rad(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b) {
+  const vpThetaUVector tu(a.getRotationMatrix().t() * b.getRotationMatrix());
+  return std::sqrt(tu[0] * tu[0] + tu[1] * tu[1] + tu[2] * tu[2]);
+}
 vpHomogeneousMatrix turned(const vpHomogeneousMatrix& M, int axis, double a) {
   vpThetaUVector tu(0, 0, 0);
   tu[static_cast<unsigned>(axis)] = a;
@@ -201,29 +211,59 @@ double HandEdgeSearch::climb(vpHomogeneousMatrix& cMh, double start) const {
 
 std::vector<HandEdgeSearch::Hypothesis> HandEdgeSearch::search(const vpHomogeneousMatrix& predicted) const {
   const HandEdgeSearchParams& p = params_;
-  std::vector<Hypothesis> grid;
+  // The predicted orientation, and turned each way about each camera axis.
+  std::vector<vpHomogeneousMatrix> orientations = {predicted};
+  if (p.rot_deg > 0)
+    for (int axis = 0; axis < 3; ++axis)
+      for (int sgn : {-1, 1}) orientations.push_back(turned(predicted, axis, sgn * p.rot_deg * M_PI / 180));
+  struct Cell {
+    Hypothesis h;
+    int orientation;
+  };
+  std::vector<Cell> grid;
   const int nxy = static_cast<int>(std::round(p.xy_half_m / p.xy_step_m)), nz = static_cast<int>(std::round(p.z_half_m / p.z_step_m));
-  for (int iz = -nz; iz <= nz; ++iz)
-    for (int iy = -nxy; iy <= nxy; ++iy)
-      for (int ix = -nxy; ix <= nxy; ++ix) {
-        const vpHomogeneousMatrix M = shifted(predicted, ix * p.xy_step_m, iy * p.xy_step_m, iz * p.z_step_m);
-        if (!(M[2][3] > 0.05)) continue;
-        grid.push_back({M, score(M)});
-      }
-  std::sort(grid.begin(), grid.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
-  std::vector<Hypothesis> kept;
-  for (const Hypothesis& h : grid) {
-    if (static_cast<int>(kept.size()) >= p.keep) break;
+  for (int o = 0; o < static_cast<int>(orientations.size()); ++o)
+    for (int iz = -nz; iz <= nz; ++iz)
+      for (int iy = -nxy; iy <= nxy; ++iy)
+        for (int ix = -nxy; ix <= nxy; ++ix) {
+          const vpHomogeneousMatrix M =
+              shifted(orientations[static_cast<std::size_t>(o)], ix * p.xy_step_m, iy * p.xy_step_m, iz * p.z_step_m);
+          if (!(M[2][3] > 0.05)) continue;
+          grid.push_back({{M, score_on(M, p.grid_sample_px)}, o});
+        }
+  std::sort(grid.begin(), grid.end(), [](const Cell& a, const Cell& b) { return a.h.score > b.h.score; });
+  // The best cells, each far enough from those already taken (in place, or
+  // in orientation: the same place turned is another hypothesis).
+  // The best cells of each orientation, well apart: clutter that agrees at
+  // one orientation does not crowd out the hand's cells at another.
+  std::vector<Cell> taken;
+  std::vector<int> per(orientations.size(), 0);
+  for (const Cell& c : grid) {
+    if (per[static_cast<std::size_t>(c.orientation)] >= p.candidates) continue;
     bool apart = true;
-    for (const Hypothesis& k : kept) {
-      const double dx = h.cMh[0][3] - k.cMh[0][3], dy = h.cMh[1][3] - k.cMh[1][3], dz = h.cMh[2][3] - k.cMh[2][3];
-      apart = apart && std::sqrt(dx * dx + dy * dy + dz * dz) >= p.separation_m;
+    for (const Cell& k : taken) {
+      const double dx = c.h.cMh[0][3] - k.h.cMh[0][3], dy = c.h.cMh[1][3] - k.h.cMh[1][3], dz = c.h.cMh[2][3] - k.h.cMh[2][3];
+      apart = apart && (std::sqrt(dx * dx + dy * dy + dz * dz) >= p.separation_m || c.orientation != k.orientation);
     }
-    if (apart) kept.push_back(h);
+    if (!apart) continue;
+    taken.push_back(c);
+    ++per[static_cast<std::size_t>(c.orientation)];
   }
-  for (Hypothesis& h : kept) h.score = climb(h.cMh, h.score);
+  std::vector<Hypothesis> kept;
+  for (Cell& c : taken) {
+    c.h.score = climb(c.h.cMh, score(c.h.cMh));
+    kept.push_back(c.h);
+  }
   std::sort(kept.begin(), kept.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
-  return kept;
+  // Climbs that ended on the same pose count once.
+  std::vector<Hypothesis> out;
+  for (const Hypothesis& h : kept) {
+    if (static_cast<int>(out.size()) >= p.keep) break;
+    bool same = false;
+    for (const Hypothesis& o : out) same = same || (translation_distance_m(h.cMh, o.cMh) < 0.002 && rotation_distance_rad(h.cMh, o.cMh) < 0.02);
+    if (!same) out.push_back(h);
+  }
+  return out;
 }
 
 }  // namespace vsgrasp::hand

@@ -7,7 +7,11 @@
 namespace vsgrasp::object {
 
 bool attach_far_fix(tracked_pose_t& m, const DetectReport& report) {
-  if (m.status != tracked_pose_t::STATUS_INITIALISING || m.reason != "looking for the object" || !report.far) return false;
+  if (m.status != tracked_pose_t::STATUS_INITIALISING || m.reason != "looking for the object") return false;
+  if (!report.far) {
+    if (!report.far_refused.empty()) m.reason += " (far fix refused: " + report.far_refused + ")";
+    return false;
+  }
   m.pose = to_pose(*report.far);
   const bool texture = report.far_source == "texture";
   m.detector = texture ? kFarTextureDetector : kFarFixDetector;

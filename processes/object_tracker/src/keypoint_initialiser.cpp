@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
@@ -196,6 +197,22 @@ std::string KeypointInitialiser::implausible(const vpHomogeneousMatrix& cMo, con
   return "";
 }
 
+std::string KeypointInitialiser::far_range_refused(double d, const char* source) {
+  std::string why;
+  char buf[96];
+  if (d > params_.far_max_distance) {
+    std::snprintf(buf, sizeof buf, "%s at %.2f m, beyond %.2f m", source, d, params_.far_max_distance);
+    ++far_counts_.refused_far;
+    why = buf;
+  } else if (d < params_.far_min_distance) {
+    std::snprintf(buf, sizeof buf, "%s at %.2f m, within %.2f m", source, d, params_.far_min_distance);
+    ++far_counts_.refused_near;
+    why = buf;
+  }
+  if (!why.empty()) report_.far_refused = why;
+  return why;
+}
+
 void KeypointInitialiser::far_pass(const cv::Mat& J, const cv::Mat& K, const vpCameraParameters& cam) {
   cv::Mat up;
   cv::resize(J, up, cv::Size(), params_.far_upscale, params_.far_upscale, cv::INTER_LINEAR);
@@ -208,8 +225,8 @@ void KeypointInitialiser::far_pass(const cv::Mat& J, const cv::Mat& K, const vpC
     k.size *= s;
   }
   const std::optional<Candidate> f = solve(kps, match(desc), K, params_.far_reprojection_px, params_.far_min_inliers);
-  if (!f || f->cMo.getTranslationVector().frobeniusNorm() < params_.far_min_distance ||
-      !implausible(f->cMo, cam, f->inliers).empty())
+  if (!f || !implausible(f->cMo, cam, f->inliers).empty() ||
+      !far_range_refused(f->cMo.getTranslationVector().frobeniusNorm(), "keypoints").empty())
     return;
   report_.far = f->cMo;
   report_.far_inliers = static_cast<int>(f->inliers.size());
@@ -342,9 +359,8 @@ std::optional<vpHomogeneousMatrix> KeypointInitialiser::detect(const vpImage<uns
     if (!c && params_.far_min_inliers > 0 && !best) {
       // Too few inliers for a pose: the far fix, if they fit the box.
       std::optional<Candidate> f = solve(wk, wm, K, params_.far_reprojection_px, params_.far_min_inliers);
-      if (f && static_cast<int>(f->inliers.size()) > report_.far_inliers &&
-          f->cMo.getTranslationVector().frobeniusNorm() >= params_.far_min_distance &&
-          implausible(f->cMo, cam, f->inliers).empty()) {
+      if (f && static_cast<int>(f->inliers.size()) > report_.far_inliers && implausible(f->cMo, cam, f->inliers).empty() &&
+          far_range_refused(f->cMo.getTranslationVector().frobeniusNorm(), "keypoints").empty()) {
         report_.far = f->cMo;
         report_.far_inliers = static_cast<int>(f->inliers.size());
         report_.far_source = "keypoints";
@@ -353,15 +369,26 @@ std::optional<vpHomogeneousMatrix> KeypointInitialiser::detect(const vpImage<uns
     if (!c || (best && c->inliers.size() <= best->inliers.size())) continue;
     if (accept(c, 2)) best = c;
   }
-  if (!best && !report_.far && !report_.texture.empty()) {
-    report_.far = texture_fix(report_.texture[0], cam, params_.texture.object_height);
-    report_.far_source = "texture";
+  // The texture fix: the best candidate whose range is one the head's view of
+  // the table can give (a small window far off is a patch of floor or wall).
+  if (!best && !report_.far)
+    for (const FarTextureCandidate& k : report_.texture) {
+      const vpHomogeneousMatrix f = texture_fix(k, cam, params_.texture.object_height);
+      if (!far_range_refused(f.getTranslationVector().frobeniusNorm(), "texture").empty()) continue;
+      report_.far = f;
+      report_.far_source = "texture";
+      break;
+    }
+  if (!best && !report_.far && report_.texture.empty() && params_.far_min_inliers > 0 && params_.far_upscale > 1)
+    far_pass(J, K, cam);
+  if (!best) {
+    if (report_.far) ++(report_.far_source == "texture" ? far_counts_.texture : far_counts_.keypoints);
+    return std::nullopt;
   }
-  if (!best && !report_.far && params_.far_min_inliers > 0 && params_.far_upscale > 1) far_pass(J, K, cam);
-  if (!best) return std::nullopt;
   report_.far.reset();
   report_.far_inliers = 0;
   report_.far_source.clear();
+  report_.far_refused.clear();
   report_.pass = 2;
   report_.matches = best->matches;
   report_.inliers = static_cast<int>(best->inliers.size());

@@ -3,7 +3,9 @@
 // tracker (edges + KLT). Online: CAMERA_BOTTOM + CAMERA_BOTTOM_INFO in, the
 // newest image processed; HAND_POSE and ROBOT_STATE in for the hand mask
 // (--hand-mask on: the hand's silhouette of each image, from the pose of that
-// image, is kept out of the tracker's features). Offline: --images or --video with --model,
+// image, is kept out of the tracker's features), and ROBOT_STATE for the head
+// motion prediction (--head-prediction on: each image tracked from the last
+// pose carried through the head's and the base's motion since). Offline: --images or --video with --model,
 // --config, --camera (or the <camera> of a ViSP config) and --init-pose,
 // writing a CSV of per-frame pose and status.
 #include <opencv2/imgproc.hpp>
@@ -21,10 +23,12 @@
 #include "vsgrasp/joint_state_t.hpp"
 #include "vsgrasp/object_tracker/hand_pose_match.hpp"
 #include "vsgrasp/object_tracker/hand_silhouette.hpp"
+#include "vsgrasp/object_tracker/head_motion_prediction.hpp"
 #include "vsgrasp/object_tracker/keypoint_file.hpp"
 #include "vsgrasp/object_tracker/keypoint_initialiser.hpp"
 #include "vsgrasp/object_tracker/model_files.hpp"
 #include "vsgrasp/object_tracker/object_tracker.hpp"
+#include "vsgrasp/servo_control_t.hpp"
 #include "vsgrasp/vision/calibration_file.hpp"
 #include "vsgrasp/vision/camera_model.hpp"
 #include "vsgrasp/vision/image_convert.hpp"
@@ -66,6 +70,10 @@ int main(int argc, char** argv) {
                  "seed the features again from the tracked pose every N TRACKING frames (0: never)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--anchor-frames", params.anchor.every_frames,
+                 "search the keypoints every N TRACKING frames and go on from their pose when it agrees (0: never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--init-pose", init_pose, "initial pose, ViSP .pos (tx ty tz thetaux thetauy thetauz)");
   std::string init_click;
   app.add_option("--init-click", init_click, "manual initialisation: click the points of this .init file (needs a display)");
@@ -105,6 +113,25 @@ int main(int argc, char** argv) {
                "judge the box occluded (--min-visible) by the hand's shapes without the margin (the margin only keeps "
                "features out)");
   app.add_option("--mask-range", mask_range, "m: the hand mask only with the hand this near the tracked box")
+      ->capture_default_str();
+  std::string head_prediction = "on";
+  HeadMotionParams head_params;
+  double head_bound = head_params.state_bound_us * 1e-6;
+  app.add_option("--head-prediction", head_prediction,
+                 "online: start each image from the last pose carried through the camera's motion since (ROBOT_STATE, "
+                 "the nominal head model)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  app.add_option("--head-min-px", params.predicted_min_px,
+                 "the head prediction moves the tracker only when the box moves this many pixels or more")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--head-edge-factor", params.predicted_edge_factor,
+                 "edge+klt: weight of the moving edges on the frames the head prediction moved the tracker")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--head-state-bound", head_bound, "s: the head prediction only with ROBOT_STATE this near both images")
+      ->check(CLI::Range(0.0, 0.5))
       ->capture_default_str();
   app.add_option("--hand-channel", hand_channel)->capture_default_str();
   app.add_option("--state-channel", state_channel)->capture_default_str();
@@ -193,20 +220,49 @@ int main(int argc, char** argv) {
   if (!node) return 2;
   std::unique_ptr<HandPoseMatch> hands;
   std::optional<HandSilhouette> silhouette;
-  if (hand_mask == "on") {
+  std::shared_ptr<HeadMotionPrediction> head;
+  if (hand_mask == "on" || head_prediction == "on") {
+    std::shared_ptr<const RobotModel> model;
     try {
-      const auto model = RobotModel::load(urdf);
-      silhouette = HandSilhouette::from_model(*model);
-      hands = std::make_unique<HandPoseMatch>(model, match_params);
+      model = RobotModel::load(urdf);
+      if (head_prediction == "on") {
+        head_params.state_bound_us = static_cast<int64_t>(head_bound * 1e6);
+        head = std::make_shared<HeadMotionPrediction>(model, head_params);
+      }
     } catch (const std::exception& e) {
-      log_error("--hand-mask on: ", e.what());
+      log_error(urdf, ": ", e.what());
       return 2;
     }
-    log_info("hand mask: ", silhouette->shapes().size(), " shapes of ", urdf, ", margin ", match_params.hand_margin_m * 1000,
-             " mm (", hand_channel, "), ", match_params.model_margin_m * 1000, " mm (", state_channel, ")");
-    node->subscribe<tracked_pose_t>(hand_channel, [&](const tracked_pose_t& m, const MessageInfo&) { hands->on_hand_pose(m); });
-    node->subscribe<joint_state_t>(state_channel, [&](const joint_state_t& m, const MessageInfo&) { hands->on_robot_state(m); });
+    if (hand_mask == "on") {
+      try {
+        silhouette = HandSilhouette::from_model(*model);
+        hands = std::make_unique<HandPoseMatch>(model, match_params);
+      } catch (const std::exception& e) {
+        log_error("--hand-mask on: ", e.what());
+        return 2;
+      }
+      log_info("hand mask: ", silhouette->shapes().size(), " shapes of ", urdf, ", margin ", match_params.hand_margin_m * 1000,
+               " mm (", hand_channel, "), ", match_params.model_margin_m * 1000, " mm (", state_channel, ")");
+      node->subscribe<tracked_pose_t>(hand_channel, [&](const tracked_pose_t& m, const MessageInfo&) { hands->on_hand_pose(m); });
+    }
+    if (head) {
+      tracker->set_camera_motion([head](int64_t from, int64_t to) { return head->cMc(from, to); });
+      log_info("head motion prediction: ", state_channel, " within ", head_params.state_bound_us * 1e-3, " ms of each image");
+    }
+    node->subscribe<joint_state_t>(state_channel, [&](const joint_state_t& m, const MessageInfo&) {
+      if (hands) hands->on_robot_state(m);
+      if (head) head->on_robot_state(m);
+    });
   }
+  // A servo RESET begins a new grasp: the track of the last one is forgotten
+  // and the box looked for again (a simulator's reset moves the world under a
+  // running track, which then holds a stale pose; issue 13's paper profile).
+  node->subscribe<servo_control_t>("SERVO_CONTROL", [&](const servo_control_t& m, const MessageInfo&) {
+    if (m.command == servo_control_t::COMMAND_RESET && tracker->initialised()) {
+      tracker->reset();
+      log_info("SERVO_CONTROL reset: looking for the object again");
+    }
+  });
   Clock clock = make_clock(common);
   bool need_init = initial.has_value();
   bool need_click = !init_click.empty() && !initial;
@@ -277,11 +333,24 @@ int main(int argc, char** argv) {
       });
   const uint64_t skipped = st.skipped;
   log_info(processed, " frames, ", tracked, " tracked, ", skipped, " skipped as stale");
+  if (const AnchorCounts& a = tracker->anchor_counts(); a.searches > 0)
+    log_info("keypoint anchor: ", a.searches, " searches, ", a.anchored, " anchored, ", a.moved, " moved, ", a.disagreed,
+             " disagreed, ", a.not_found, " found nothing");
+  if (kp)
+    log_info("far fixes: ", kp->far_counts().keypoints, " from keypoints, ", kp->far_counts().texture, " from the texture search; refused: ",
+             kp->far_counts().refused_far, " beyond ", kp->params().far_max_distance, " m, ", kp->far_counts().refused_near, " within ",
+             kp->params().far_min_distance, " m");
   if (hands) {
     const HandMatchCounts& c = hands->counts();
     log_info("hand mask: ", c.hand, " images from HAND_POSE, ", c.model, " from ROBOT_STATE, ", c.none,
              " without (", c.hand_lost, " with the hand LOST, ", c.mismatched, " with no HAND_POSE of the image); ",
              tracker->occluded_frames(), " frames occluded by the hand");
+  }
+  if (head) {
+    const HeadMotionCounts& c = head->counts();
+    log_info("head motion prediction: ", c.predicted, " poses predicted, ", tracker->predicted_frames(),
+             " images tracked from the predicted pose (the box moved ", params.predicted_min_px, " px or more), ", c.no_state,
+             " not predicted (no ", state_channel, " within ", head_params.state_bound_us * 1e-3, " ms of the image or of the last tracked one)");
   }
   return 0;
 }

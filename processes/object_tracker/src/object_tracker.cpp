@@ -18,7 +18,7 @@
 
 namespace vsgrasp::object {
 
-ObjectTracker::ObjectTracker(const ObjectTrackerParams& params) : params_(params) {
+ObjectTracker::ObjectTracker(const ObjectTrackerParams& params) : params_(params), anchor_(params.anchor) {
   int type = 0;
   if (params_.features == "edge") type = vpMbGenericTracker::EDGE_TRACKER;
   else if (params_.features == "klt") type = vpMbGenericTracker::KLT_TRACKER;
@@ -193,10 +193,30 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
     last_.reset();
     reinit = true;
   }
+  // The box is static in the world: the last tracked pose carried into this
+  // image's camera by the camera's own motion since (set_camera_motion) is
+  // where the tracker starts on this image, and the pose held under the hand.
+  // The tracker itself is only moved there (`moved`) when the box's origin
+  // moves by predicted_min_px or more in the image: below that the moving
+  // edges' own search follows it, from sites seeded on the box's outline.
+  bool predicted = false, moved = false;
+  if (!reinit && last_ && camera_motion_) {
+    if (const std::optional<vpHomogeneousMatrix> cMc = camera_motion_(last_->utime, utime)) {
+      cMo_ = *cMc * last_->cMo;
+      predicted = true;
+      const vpHomogeneousMatrix& a = last_->cMo;
+      if (a[2][3] > 0 && cMo_[2][3] > 0) {
+        const double du = cam_.get_px() * (cMo_[0][3] / cMo_[2][3] - a[0][3] / a[2][3]);
+        const double dv = cam_.get_py() * (cMo_[1][3] / cMo_[2][3] - a[1][3] / a[2][3]);
+        moved = std::hypot(du, dv) >= params_.predicted_min_px;
+      }
+    }
+  }
+  const vpHomogeneousMatrix held = predicted || !last_ ? cMo_ : last_->cMo;
   // Held under the hand: the last good pose, seen on too little of the box.
   auto occluded = [&](const std::string& why) {
     ++occluded_frames_;
-    if (last_) cMo_ = last_->cMo;
+    cMo_ = held;
     reseed_ = true;
     return done(make(utime, tracked_pose_t::STATUS_LOST, "occluded by the hand: " + why));
   };
@@ -212,9 +232,24 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
     tracker_->initFromPose(I_, cMo_);
     reseed_ = false;
     since_seed_ = 0;
+    moved = false;  // seeded there already
   }
+  if (moved) ++predicted_frames_;
   try {
+    if (moved) {
+      // The moving-edge sites are seeded again by setPose at the predicted
+      // pose on this very image: there they confirm the prediction rather
+      // than measure it (ViSP keeps a site whose contrast matches its seed's),
+      // so on these frames the KLT points, carried by the same motion and
+      // tracked from the previous image, weigh in alone (predicted_edge_factor).
+      if (params_.features == "edge+klt")
+        tracker_->setFeatureFactors({{vpMbGenericTracker::EDGE_TRACKER, params_.predicted_edge_factor},
+                                     {vpMbGenericTracker::KLT_TRACKER, 1.0}});
+      tracker_->setPose(I_, cMo_);
+    }
     tracker_->track(I_);
+    if (moved && params_.features == "edge+klt")
+      tracker_->setFeatureFactors({{vpMbGenericTracker::EDGE_TRACKER, params_.edge_factor}, {vpMbGenericTracker::KLT_TRACKER, 1.0}});
     tracker_->getPose(cMo_);
   } catch (const vpException& e) {
     reset();
@@ -258,6 +293,26 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
   // tracked on from it within the jump bounds: a wrong keypoint pose rarely
   // survives that, and is never published as TRACKING.
   if (reinit) return done(make(utime, tracked_pose_t::STATUS_INITIALISING, "initialised, verifying on the next frame"));
+  // The drift correction (keypoint_anchor.hpp): the keypoints' pose of this
+  // image, when it agrees, is where the tracker goes on from; two that agree
+  // with each other and not with the tracker restart it there.
+  if (initialiser_ && anchor_.due()) {
+    std::optional<vpHomogeneousMatrix> found;
+    try {
+      const AnchorWindow w = anchor_window(I_, cam_, cMo_, bbox_min_, bbox_max_, params_.anchor.window_margin);
+      found = initialiser_(w.image, w.cam);
+    } catch (const std::exception&) {
+    }
+    const AnchorVerdict v = anchor_.decide(found, cMo_);
+    if (v != AnchorVerdict::Kept) {
+      tracker_->initFromPose(I_, *found);
+      cMo_ = *found;
+      last_ = Last{cMo_, utime};
+      since_seed_ = 0;
+    }
+    if (v == AnchorVerdict::Moved)
+      return done(make(utime, tracked_pose_t::STATUS_INITIALISING, "re-anchored (" + anchor_.last_reason() + "), verifying on the next frame"));
+  }
   return done(make(utime, tracked_pose_t::STATUS_TRACKING, ""));
 }
 

@@ -61,6 +61,9 @@ void ServoConfig::validate() const {
   if (!std::isfinite(contact_settle_time) || contact_settle_time < 0)
     throw std::invalid_argument("contact_settle_time must be >= 0");
   pos(descent_progress, "descent_progress");
+  if (!std::isfinite(stall_margin) || stall_margin < 0) throw std::invalid_argument("stall_margin must be >= 0");
+  pos(approach_progress, "approach_progress");
+  pos(approach_stall_time, "approach_stall_time");
   pos(open_loop_grasp_tolerance, "open_loop_grasp_tolerance");
   pos(teach_timeout, "teach_timeout");
   pos(teach_pair_bound, "teach_pair_bound");
@@ -190,6 +193,8 @@ ServoConfig load_servo_config(const std::string& path, ServoConfig c) {
       {"settle_time", dbl(c.settle_time)}, {"stall_time", dbl(c.stall_time)},
       {"stall_translation", dbl(c.stall_translation)},
       {"contact_time", dbl(c.contact_time)}, {"contact_settle_time", dbl(c.contact_settle_time)}, {"settle_translation", dbl(c.settle_translation)},
+      {"stall_margin", dbl(c.stall_margin)}, {"approach_progress", dbl(c.approach_progress)},
+      {"approach_stall_time", dbl(c.approach_stall_time)},
       {"settle_rotation", dbl(c.settle_rotation)}, {"joint_danger_margin", dbl(c.joint_danger_margin)},
       {"arm_timeout", dbl(c.arm_timeout)}, {"grasp_close_time", dbl(c.grasp_close_time)},
       {"hand_closed_empty", dbl(c.hand_closed_empty)}, {"lift_height", dbl(c.lift_height)},

@@ -35,6 +35,16 @@ BasePbvsOptions base_options(const ServoConfig& c) {
   return o;
 }
 int64_t to_us(double s) { return static_cast<int64_t>(s * 1e6); }
+// A re-approach from stage 2 (the box out of reach, or an Approach without
+// progress): ARM_PREPARE plans afresh after stage 1, and the hand first rises
+// off the box, the base still (stages/follow.hpp).
+void begin_reapproach(GraspRun& run, const NominalKinematics& kin, const ServoConfig& k, const Eigen::VectorXd& arm,
+                      int64_t now) {
+  run.plan.reset();
+  vpHomogeneousMatrix tMh_up = kin.tMh(arm);
+  tMh_up[2][3] += k.follow_retreat_height;
+  run.retreat = FollowRetreat{false, tMh_up, now};
+}
 // A resume from HOLD: the held stage's clocks skip the time in HOLD, as its
 // time-out does. The robot stood still in HOLD, so "no progress since" must
 // not count that time: a descent held for 0.5 s would otherwise read as a
@@ -264,11 +274,7 @@ void ServoStateMachine::follow(int64_t now) {
     return;
   }
   if (next->to == S::STATE_FAILED) return fail(next->reason, now);
-  s_.run.plan.reset();  // planned afresh by ARM_PREPARE after stage 1
-  // The hand up from over the box before the base moves (stages/follow.hpp).
-  vpHomogeneousMatrix tMh_up = kin_.tMh(s_.inputs.robot.arm);
-  tMh_up[2][3] += config_.follow_retreat_height;
-  s_.run.retreat = FollowRetreat{false, tMh_up, now};
+  begin_reapproach(s_.run, kin_, config_, s_.inputs.robot.arm, now);
   transition(next->to, next->reason, now);
 }
 
@@ -316,6 +322,11 @@ void ServoStateMachine::run_stage(int64_t now, ServoCommands& c) {
   static_cast<Motion&>(c) = step.motion;
   if (step.hand_mode) s_.run.hand_mode = *step.hand_mode;
   if (!step.next) return;
+  if (s_.state == S::STATE_ARM_SERVO && step.next->to == S::STATE_BASE_APPROACH) {
+    // An Approach without progress: re-approach, or FAILED when nothing can be gained.
+    step.next = stages::approach_stalled(ctx, *s_.run.plan, s_.run.follow, step.next->reason);
+    if (step.next->to == S::STATE_BASE_APPROACH) begin_reapproach(s_.run, kin_, config_, s_.inputs.robot.arm, now);
+  }
   if (step.next->to == S::STATE_FAILED)
     fail(step.next->reason, now);
   else

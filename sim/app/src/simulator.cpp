@@ -341,7 +341,9 @@ void Simulator::capture() {
   stamp.n = static_cast<int32_t>(stamp.value.size());
   img.metadata.push_back(std::move(stamp));
   img.nmetadata = static_cast<int32_t>(img.metadata.size());
-  pending_.push_back({world_->time() + latency_, std::move(img)});
+  sim_truth_t truth_then = truth();
+  truth_then.frame_utime = t;
+  pending_.push_back({world_->time() + latency_, std::move(img), std::move(truth_then)});
 }
 
 void Simulator::publish_frame() {
@@ -365,7 +367,7 @@ void Simulator::publish_frame() {
     info.utime = p.image.utime;
     out_.camera(p.image, info);
   }
-  if (out_.truth) out_.truth(truth());
+  if (out_.truth) out_.truth(p.truth);
   if (out_.status) out_.status(status());
 }
 

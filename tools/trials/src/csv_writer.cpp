@@ -34,7 +34,7 @@ void write_trials_csv(std::ostream& os, const std::vector<TrialRecord>& records)
   os << ",wall_s,reset_wall_s";
   os << ",push_time_s,push_hand_distance_m,push_dx_m,push_dy_m,push_onset_s,light_drop_time_s,occluder_time_s";
   os << ",object_error_n,object_error_median_mm,object_error_p95_mm,object_not_tracking";
-  os << ",lost_pose_commands_base,lost_pose_commands_arm,contradicted_holds";
+  os << ",lost_pose_commands_base,lost_pose_commands_arm,contradicted_holds,lockstep_timeouts";
   os << "\n";
   for (const auto& r : records) {
     const bool g = r.spec.override_gain;
@@ -59,7 +59,8 @@ void write_trials_csv(std::ostream& os, const std::vector<TrialRecord>& records)
       os << "," << csv_number(v);
     os << "," << r.object_errors.size() << "," << csv_number(percentile_of(r.object_errors, 0.5) * 1e3) << ","
        << csv_number(percentile_of(r.object_errors, 0.95) * 1e3) << "," << r.object_not_tracking;
-    os << "," << r.lost_pose_commands_base << "," << r.lost_pose_commands_arm << "," << r.contradicted_holds;
+    os << "," << r.lost_pose_commands_base << "," << r.lost_pose_commands_arm << "," << r.contradicted_holds << ","
+       << r.lockstep_timeouts;
     os << "\n";
   }
 }

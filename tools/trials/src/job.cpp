@@ -21,6 +21,11 @@ std::string job_lcm_url(int job, long pid) {
   return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
 }
 
+std::string hand_detector_for(const std::string& hand_plate, const std::string& detector) {
+  if (!detector.empty()) return detector;
+  return hand_plate == "none" ? "mbt" : "roundel";
+}
+
 std::vector<ProcessCommand> job_process_commands(const std::string& bin_dir, const std::string& url,
                                                  std::vector<std::string>* missing, const JobNetwork& net,
                                                  const std::string& profile) {
@@ -43,7 +48,8 @@ std::vector<ProcessCommand> job_process_commands(const std::string& bin_dir, con
     wanted[0].argv.insert(wanted[0].argv.end(), {"--lockstep-timeout", std::to_string(net.lockstep_timeout)});
   if (!net.servo_config.empty()) wanted[3].argv.insert(wanted[3].argv.end(), {"--config", net.servo_config});
   if (!net.hand_mask.empty()) wanted[2].argv.insert(wanted[2].argv.end(), {"--hand-mask", net.hand_mask});
-  if (net.hand_plate == "none") wanted[1].argv.insert(wanted[1].argv.end(), {"--detector", "mbt"});
+  if (const std::string d = hand_detector_for(net.hand_plate, net.hand_detector); d != "roundel")
+    wanted[1].argv.insert(wanted[1].argv.end(), {"--detector", d});
   if (!link && !net.image_format.empty())
     wanted[0].argv.insert(wanted[0].argv.end(), {"--format", net.image_format});
   if (link)

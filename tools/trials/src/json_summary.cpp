@@ -1,6 +1,7 @@
 #include "vsgrasp/trials/json_summary.hpp"
 
 #include "vsgrasp/report/json_report.hpp"
+#include "vsgrasp/trials/job.hpp"
 
 namespace vsgrasp::trials {
 
@@ -44,6 +45,10 @@ void write_summary_json(std::ostream& os, const TrialsOptions& o, const std::vec
   c["trials"] = o.trials;
   c["seed"] = o.seed;
   c["mode"] = o.mode;
+  c["profile"] = o.profile;
+  c["start"] = o.start.empty() ? o.profile : o.start;
+  c["disturb"] = o.disturb;
+  c["servo_config"] = o.servo_config;
   c["compare_open_loop"] = o.compare_open_loop;
   c["jobs"] = o.jobs;
   c["arm_gain"] = o.gain ? gain_json(*o.gain) : Json(nullptr);
@@ -51,6 +56,8 @@ void write_summary_json(std::ostream& os, const TrialsOptions& o, const std::vec
   c["sweep_linf"] = o.sweep_linf;
   c["sweep_only"] = o.sweep_only;
   c["image_format"] = o.relay ? "bgr" : o.image_format;
+  c["hand_plate"] = o.hand_plate.empty() ? "roundel" : o.hand_plate;
+  c["hand_detector"] = hand_detector_for(o.hand_plate, o.hand_detector);
   c["latency"] = o.latency;
   c["timeout_per_trial_s"] = o.timeout_per_trial;
   c["verdict_grace_s"] = o.verdict_grace;

@@ -169,6 +169,7 @@ int main(int argc, char** argv) {
     c.network.servo_config = o.servo_config.empty() ? "" : fs::absolute(o.servo_config).string();
     c.network.hand_mask = o.hand_mask;
     c.network.hand_plate = o.hand_plate;
+    c.network.hand_detector = o.hand_detector;
     c.profile = o.profile;
     c.start = o.start;
     c.disturb = o.disturb_bits;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "vsgrasp/report/figures.hpp"
+#include "vsgrasp/trials/job.hpp"
 
 namespace vsgrasp::trials {
 
@@ -87,6 +88,11 @@ void write_summary_markdown(std::ostream& os, const TrialsOptions& o, const std:
      << figure_text(o.timeout_per_trial, 0) << " s sim. A grasp counts as a success only by the simulator's criterion "
      << "(box lifted 5 cm and held 2 s). Times to grasp, final errors and convergence times are over the trials "
      << "that reached GRASP; the final error is the ARM_SERVO error of the last cycle before GRASP.\n\n";
+  os << "World: profile " << o.profile << ", start " << (o.start.empty() ? o.profile + "'s own" : o.start)
+     << ", disturbances " << (o.disturb.empty() ? "none" : o.disturb) << ", servo settings "
+     << (o.servo_config.empty() ? "vsgrasp-servo's servo.yaml" : o.servo_config) << ".\n\n";
+  os << "Hand: plate " << (o.hand_plate.empty() ? "roundel (the scenario's)" : o.hand_plate)
+     << ", hand tracker --detector " << hand_detector_for(o.hand_plate, o.hand_detector) << ".\n\n";
   os << "## Table 2: method comparison\n\n";
   write_table2(os, groups);
   int harness = 0;

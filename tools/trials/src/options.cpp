@@ -142,6 +142,12 @@ ParseResult parse_trials_arguments(const std::vector<std::string>& args) {
                  "the hand's marker plate in every trial: roundel, qr or none (none: no markers, the hand tracker runs "
                  "--detector mbt; default: the scenario's, roundel)")
       ->check(CLI::IsMember({"roundel", "qr", "none"}));
+  app.add_option("--hand-detector", o.hand_detector,
+                 "the hand tracker's detector (vsgrasp-hand-tracker --detector): roundel (the plate), mbt (the hand's "
+                 "edges, with --hand-plate none) or fused (the roundels when all four are seen, mbt otherwise; the "
+                 "roundel plate on); default: mbt with --hand-plate none, else roundel; recorded in summary.md and "
+                 "summary.json")
+      ->check(CLI::IsMember({"roundel", "mbt", "fused"}));
   app.add_flag("--sweep-only", o.sweep_only, "run only the --sweep-linf groups, not the main group");
   app.add_flag("--latency", o.latency,
                "record the loop's latency in wall time per stage (capture, trackers, servo) into OUT/latency.json");
@@ -197,6 +203,13 @@ ParseResult parse_trials_arguments(const std::vector<std::string>& args) {
   if (!(o.startup_timeout > 0)) return usage("--startup-timeout must be positive");
   if (!(o.lockstep_timeout >= 0)) return usage("--lockstep-timeout must be 0 (the default) or positive");
   if (o.compare_open_loop && o.mode != "pbvs") return usage("--compare-open-loop needs --mode pbvs");
+  if (o.hand_plate == "none" && (o.hand_detector == "roundel" || o.hand_detector == "fused"))
+    return usage("--hand-detector " + o.hand_detector + " needs the roundel plate (not --hand-plate none)");
+  if (o.hand_plate == "qr" && (o.hand_detector == "roundel" || o.hand_detector == "fused"))
+    return usage("--hand-detector " + o.hand_detector + " needs the roundel plate (not --hand-plate qr)");
+  if (o.hand_detector == "mbt" && o.hand_plate != "none")
+    return usage("--hand-detector mbt needs --hand-plate none (it checks that the back of the hand is plain; fused "
+                 "uses the plate)");
   if (o.sweep_only && (o.sweep_linf.empty() || o.compare_open_loop))
     return usage("--sweep-only needs --sweep-linf and no --compare-open-loop");
   if (plot_trial >= 0) {

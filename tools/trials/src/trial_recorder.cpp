@@ -32,6 +32,7 @@ void TrialRecorder::set_sim_baseline(const sim_status_t& m) {
   base_stale_ = m.stale_commands;
   base_late_ = m.late_commands;
   base_watchdog_ = m.watchdog_stops;
+  base_lockstep_ = m.lockstep_timeouts;
 }
 
 double TrialRecorder::since_start(int64_t utime) const {
@@ -142,12 +143,13 @@ void TrialRecorder::on_sim_status(const sim_status_t& m) {
     record_.disturbances.push_onset = since_start(m.utime);
   // A restarted simulator starts its counters again: so does the baseline.
   if (!have_baseline_ || m.stale_commands < base_stale_ || m.late_commands < base_late_ ||
-      m.watchdog_stops < base_watchdog_) {
+      m.watchdog_stops < base_watchdog_ || m.lockstep_timeouts < base_lockstep_) {
     const TrialRecord kept = record_;
     set_sim_baseline(m);
     base_stale_ -= kept.stale_commands;
     base_late_ -= kept.late_commands;
     base_watchdog_ -= kept.watchdog_stops;
+    base_lockstep_ -= kept.lockstep_timeouts;
   }
   const int64_t stale = m.stale_commands - base_stale_;
   if (stale > record_.stale_commands) {
@@ -162,6 +164,7 @@ void TrialRecorder::on_sim_status(const sim_status_t& m) {
   record_.stale_commands = stale;
   record_.late_commands = m.late_commands - base_late_;
   record_.watchdog_stops = m.watchdog_stops - base_watchdog_;
+  record_.lockstep_timeouts = m.lockstep_timeouts - base_lockstep_;
   if (std::isfinite(m.real_time_factor) && m.real_time_factor > 0) {
     rtf_sum_ += m.real_time_factor;
     ++rtf_n_;

@@ -6,7 +6,9 @@
 // still at each until the tracker has answered search_dwell_images images
 // captured there (the far-range detection needs a still image; its time per
 // image and the camera's latency decide how long that takes), or
-// search_dwell_timeout. After search_scans_before_base scans without the
+// search_dwell_timeout; an image on which the initialiser is on its way to a
+// pose (found once, or verifying) does not count, so the head stays while it
+// converges. After search_scans_before_base scans without the
 // object, the base turns by search_base_turn and the scan starts again.
 //
 // Found, the head keeps looking at it; if it is further than
@@ -23,11 +25,17 @@
 // image's head angles, meets the horizontal plane of the box's centre (its
 // height in the base frame from the teach: the table does not move) where the
 // box stands, a range PnP on a 25 px box gives only to a tenth (the texture
-// search's fix, from the box's height in the image, to a fifth); a ray that
-// meets that plane beyond 1.8 times or within 1/1.8 of the fix's range is
-// refused (not the box: a textured patch on the wall or the floor). Two fixes
-// that agree (kFarAgreement, in the odometry frame), the base turns towards
-// that point and drives to kFarStopRange from it, the head looking at it;
+// search's fix, from the box's height in the image, to a fifth). A fix is
+// refused, and counted by why (the tally ends ACQUIRE's transition reason),
+// where it cannot be the box (a textured patch on the wall or the floor):
+// its ray does not go down to that plane; its own point (the ray at its
+// range) lies under the floor or more than kFarMaxAbove above the plane; the
+// plane is met beyond 1.8 times or within 1/1.8 of its range; or there lies
+// farther than kFarMaxRange (2.2 m) from the base, more than the paper's start
+// gives. kFarFixesToDrive fixes of different images that agree on the plane
+// within kFarAgreement (a few cm, in the odometry frame) make a goal: the
+// base turns towards that point and drives to kFarStopRange from it, the head
+// looking at it; fixes that do not agree gather as the next goal meanwhile;
 // there it waits kFarDwell for the initialiser. A goal reached without
 // TRACKING is abandoned (its fixes ignored from then on: a distractor's) and
 // the head search goes on. Nothing here is ever servoed on: TRACKING alone
@@ -82,7 +90,8 @@ Eigen::Vector2d look_direction(const StageContext& c, int i, int* count) {
 // The far approach's figures. kFarStopRange: the base origin this far from
 // the box on the floor puts the camera about 1 m from it, inside the range
 // where the initialiser finds a pose (to 1.15 m).
-constexpr double kFarAgreement = 0.15;   // m between two fixes on the floor
+constexpr double kFarAgreement = 0.08;   // m between the fixes of a goal on the floor
+constexpr int kFarFixesToDrive = 2;      // fixes of different images that agree before the base drives
 constexpr double kFarStopRange = 0.95;   // m, base origin to the box on the floor
 constexpr double kFarMaxLinear = 0.25;   // m/s
 constexpr double kFarTurnGain = 1.5;     // 1/s on the bearing
@@ -91,10 +100,38 @@ constexpr double kFarFixMaxAge = 3.0;    // s: older, the goal is not driven to
 constexpr double kFarDwell = 4.0;        // s stopped near the goal before it is abandoned
 constexpr double kFarAbandonRadius = 0.3; // m
 constexpr double kFarRangeAgreement = 1.8; // the plane's range within this factor of the fix's
+// What the head's view of the table can give: the paper's start puts the box
+// at most about 1.75 m from the base on the floor (1.5 m to the table's near
+// edge, 0.12 m behind it, 0.65 m aside); the object tracker refuses fixes
+// beyond 2.2 m of the camera (keypoint_initialiser.hpp, far_max_distance).
+constexpr double kFarMaxRange = 2.2;     // m, base origin to the fix's point on the box's plane
+// The fix's own point (the camera's ray at the fix's range) must stand above
+// the floor and not far above the box's plane: the texture search's range is
+// good to about a fifth, which at 1.5 m and 12 deg down is 6 cm of height;
+// 0.3 m is five times that.
+constexpr double kFarMaxAbove = 0.3;     // m above the box's plane
 
-// Where the far fix of object.far puts the box on the floor, odometry frame;
-// nothing if its ray does not meet the box's plane ahead of the camera.
-std::optional<Eigen::Vector2d> far_fix_on_floor(const StageContext& c) {
+const char* far_refusal_name(FarRefusal r) {
+  switch (r) {
+    case FarRefusal::RayAbovePlane: return "ray above the box's plane";
+    case FarRefusal::BelowFloor: return "below the floor";
+    case FarRefusal::AboveTable: return "far above the table";
+    case FarRefusal::RangeDisagrees: return "range off the plane's";
+    case FarRefusal::BeyondReach: return "beyond 2.2 m";
+    case FarRefusal::Abandoned: return "at an abandoned goal";
+    case FarRefusal::Count: break;
+  }
+  return "?";
+}
+
+// Where the far fix of object.far puts the box on its plane (x, y in the
+// odometry frame), or why it is refused.
+struct FarFixOnFloor {
+  std::optional<Eigen::Vector2d> wP;
+  FarRefusal refusal = FarRefusal::RayAbovePlane;
+};
+FarFixOnFloor far_fix_on_floor(const StageContext& c) {
+  FarFixOnFloor out;
   const PoseInput& object = c.in.object;
   const vpHomogeneousMatrix bMc = c.kin.bMc(head_at(c, object.source_utime));
   const vpHomogeneousMatrix bMo_taught = c.kin.bMc(Eigen::Vector2d(c.offset.head_yaw, c.offset.head_pitch)) * c.offset.cMdBox;
@@ -102,17 +139,76 @@ std::optional<Eigen::Vector2d> far_fix_on_floor(const StageContext& c) {
   const Eigen::Vector3d o(bMc[0][3], bMc[1][3], bMc[2][3]);
   Eigen::Vector3d d(bMo[0][3] - o[0], bMo[1][3] - o[1], bMo[2][3] - o[2]);
   const double range = d.norm();
-  if (!(range > 0)) return std::nullopt;
+  out.refusal = FarRefusal::RayAbovePlane;
+  if (!(range > 0)) return out;
   d /= range;
-  // Down towards the box's plane, where the fix's own range says the box is
-  // (kFarRangeAgreement): a ray that misses the plane, or meets it far from
-  // that range, is not on the box (a textured patch on the wall or the floor).
-  if (!(d[2] < -1e-3)) return std::nullopt;
-  const double s = (bMo_taught[2][3] - o[2]) / d[2];
-  if (!(s > range / kFarRangeAgreement && s < range * kFarRangeAgreement)) return std::nullopt;
+  // Down towards the box's plane, where the fix's own range says the box is:
+  // a ray that misses the plane, a point under the floor or far above the
+  // table, or a plane met far from that range (kFarRangeAgreement) is not on
+  // the box (a textured patch on the wall or the floor).
+  const double plane = bMo_taught[2][3];
+  if (!(d[2] < -1e-3) || !(o[2] > plane)) return out;
+  const double own_z = o[2] + range * d[2];
+  if (own_z < 0) {
+    out.refusal = FarRefusal::BelowFloor;
+    return out;
+  }
+  if (own_z > plane + kFarMaxAbove) {
+    out.refusal = FarRefusal::AboveTable;
+    return out;
+  }
+  const double s = (plane - o[2]) / d[2];
+  if (!(s > range / kFarRangeAgreement && s < range * kFarRangeAgreement)) {
+    out.refusal = FarRefusal::RangeDisagrees;
+    return out;
+  }
   const Eigen::Vector3d p = o + s * d;
+  if (std::hypot(p[0], p[1]) > kFarMaxRange) {
+    out.refusal = FarRefusal::BeyondReach;
+    return out;
+  }
   const vpHomogeneousMatrix w = wMb(c.in.robot) * vpHomogeneousMatrix(p[0], p[1], p[2], 0, 0, 0);
-  return Eigen::Vector2d(w[0][3], w[1][3]);
+  out.wP = Eigen::Vector2d(w[0][3], w[1][3]);
+  return out;
+}
+
+// A new far fix of object.far into the goal: refused (counted by reason), or
+// agreeing with the goal (its point averaged in), or with the candidate, which
+// becomes the goal once kFarFixesToDrive fixes agree on it (not while the base
+// waits at a goal it reached).
+void read_far_fix(const StageContext& c, AcquireScratch& s) {
+  ++s.far_fixes;
+  const FarFixOnFloor f = far_fix_on_floor(c);
+  if (!f.wP) {
+    ++s.far_refused[static_cast<std::size_t>(f.refusal)];
+    return;
+  }
+  const Eigen::Vector2d g = *f.wP;
+  for (const Eigen::Vector2d& a : s.far_abandoned)
+    if ((a - g).norm() < kFarAbandonRadius) {
+      ++s.far_refused[static_cast<std::size_t>(FarRefusal::Abandoned)];
+      return;
+    }
+  if (s.far_goal && (*s.far_goal - g).norm() < kFarAgreement) {
+    ++s.far_agreeing;
+    *s.far_goal = 0.5 * (*s.far_goal + g);  // the later fix weighs more: the base moves towards it
+    s.far_candidate.reset();
+    s.far_candidate_fixes = 0;
+    return;
+  }
+  if (s.far_candidate && (*s.far_candidate - g).norm() < kFarAgreement) {
+    ++s.far_candidate_fixes;
+    *s.far_candidate = 0.5 * (*s.far_candidate + g);
+  } else {
+    s.far_candidate = g;
+    s.far_candidate_fixes = 1;
+  }
+  if (s.far_candidate_fixes >= kFarFixesToDrive && s.far_arrived_utime == 0) {
+    s.far_goal = s.far_candidate;
+    s.far_agreeing = s.far_candidate_fixes;
+    s.far_candidate.reset();
+    s.far_candidate_fixes = 0;
+  }
 }
 
 // One cycle of the far approach, or nothing (no goal: the head search goes on).
@@ -121,21 +217,9 @@ std::optional<StageStep> far_approach(const StageContext& c, AcquireScratch& s) 
   const RobotInput& robot = c.in.robot;
   if (object.far && object.source_utime != s.far_utime) {
     s.far_utime = object.source_utime;
-    if (const std::optional<Eigen::Vector2d> g = far_fix_on_floor(c)) {
-      bool abandoned = false;
-      for (const Eigen::Vector2d& a : s.far_abandoned) abandoned = abandoned || (a - *g).norm() < kFarAbandonRadius;
-      if (!abandoned) {
-        if (s.far_goal && (*s.far_goal - *g).norm() < kFarAgreement) {
-          ++s.far_agreeing;
-          *s.far_goal = 0.5 * (*s.far_goal + *g);  // the later fix weighs more: the base moves towards it
-        } else if (s.far_arrived_utime == 0) {
-          s.far_goal = *g;
-          s.far_agreeing = 1;
-        }
-      }
-    }
+    read_far_fix(c, s);
   }
-  if (!s.far_goal || s.far_agreeing < 2) return std::nullopt;
+  if (!s.far_goal) return std::nullopt;
   if (s.far_arrived_utime == 0 && (c.now - s.far_utime) * 1e-6 > kFarFixMaxAge) {
     s.far_goal.reset();
     s.far_agreeing = 0;
@@ -156,6 +240,8 @@ std::optional<StageStep> far_approach(const StageContext& c, AcquireScratch& s) 
     s.far_abandoned.push_back(*s.far_goal);
     s.far_goal.reset();
     s.far_agreeing = 0;
+    s.far_candidate.reset();
+    s.far_candidate_fixes = 0;
     s.far_arrived_utime = 0;
     s.look = 0;
     s.arrived_utime = 0;
@@ -170,6 +256,28 @@ std::optional<StageStep> far_approach(const StageContext& c, AcquireScratch& s) 
   s.turn_to.reset();  // a search turn gives way
   s.turn_to_object = false;
   return step;
+}
+
+// The object tracker's initialiser has found the box once and waits for the
+// next image to agree, or verifies the pose it starts from
+// (object_tracker.cpp's INITIALISING reasons).
+bool initialiser_converging(const PoseInput& object) {
+  return object.status == tracked_pose_t::STATUS_INITIALISING &&
+         (object.reason.rfind("found, waiting", 0) == 0 || object.reason.rfind("initialised, verifying", 0) == 0);
+}
+
+// "; far fixes: N read, M refused (k reason, ...)", or "" without far fixes.
+std::string far_tally(const AcquireScratch& s) {
+  if (s.far_fixes == 0) return "";
+  int refused = 0;
+  std::string why;
+  for (std::size_t i = 0; i < s.far_refused.size(); ++i) {
+    if (s.far_refused[i] == 0) continue;
+    refused += s.far_refused[i];
+    why += (why.empty() ? "" : ", ") + std::to_string(s.far_refused[i]) + " " + far_refusal_name(static_cast<FarRefusal>(i));
+  }
+  return "; far fixes: " + std::to_string(s.far_fixes) + " read, " + std::to_string(refused) + " refused" +
+         (why.empty() ? "" : " (" + why + ")");
 }
 
 // The base turning to s.turn_to on odometry: wz, and the head's yaw rate that keeps its gaze.
@@ -189,7 +297,7 @@ StageStep acquire(const StageContext& c, AcquireScratch& s) {
     // The turn is over.
     if (s.turn_to_object && object.tracking() && pose_problem(object, "object", c.now, k.stale_bound).empty()) {
       step.next = Transition{servo_status_t::STATE_BASE_APPROACH,
-                             "object TRACKING for " + std::to_string(s.frames) + " frames, base turned towards it"};
+                             "object TRACKING for " + std::to_string(s.frames) + " frames, base turned towards it" + far_tally(s)};
       return step;
     }
     s.turn_to.reset();  // a search turn, or the object lost while turning: scan again from the centre
@@ -220,11 +328,16 @@ StageStep acquire(const StageContext& c, AcquireScratch& s) {
       return step;
     }
     step.next = Transition{servo_status_t::STATE_BASE_APPROACH, "object TRACKING for " + std::to_string(s.frames) +
-                                                                    " frames, bearing " + fixed(bearing * 180 / M_PI) + " deg"};
+                                                                    " frames, bearing " + fixed(bearing * 180 / M_PI) + " deg" +
+                                                                    far_tally(s)};
     step.motion.head.setZero();
     return step;
   }
   s.frames = 0;
+  // The initialiser on its way to a pose (found once, or verifying): the base
+  // and the head hold still for it (a moving camera spoils the second
+  // detection and the first tracked images), but for a turn under way.
+  if (!turning && initialiser_converging(object) && (c.now - object.source_utime) * 1e-6 <= k.stale_bound) return step;
   if (std::optional<StageStep> far = far_approach(c, s)) return *far;
   if (turning) {
     // Still turning (towards the object, which went out of view, or a search
@@ -250,9 +363,12 @@ StageStep acquire(const StageContext& c, AcquireScratch& s) {
     s.dwell_images = 0;
     s.last_dwell_utime = 0;
   }
-  // Holding still: count the answered images captured since the head arrived.
+  // Holding still: count the answered images captured since the head arrived,
+  // but for those where the initialiser is on its way to a pose (its first
+  // detection waiting for a second to agree, or a pose to verify): the head
+  // stays for them, up to search_dwell_timeout.
   if (object.received && object.source_utime > s.arrived_utime && object.source_utime != s.last_dwell_utime) {
-    ++s.dwell_images;
+    if (!initialiser_converging(object)) ++s.dwell_images;
     s.last_dwell_utime = object.source_utime;
   }
   const bool dwelt = s.dwell_images >= k.search_dwell_images || (c.now - s.arrived_utime) * 1e-6 > k.search_dwell_timeout;

@@ -13,7 +13,16 @@
 // (Approach: until the error across the approach axis and the tilt are
 // small), then straight down (Descent); GRASP when converged, settled, or
 // resting on the object's top and aligned across the approach axis (the
-// contact holds the height).
+// contact holds the height). An Approach that makes no progress asks for a
+// re-approach (BASE_APPROACH), which the machine grants or turns into FAILED
+// (stages/follow.hpp, approach_stalled).
+//
+// Both stall rules compare what the law commands with what it gets: no
+// progress for a window of at least stall_margin times the time the law's
+// exponential decay needs to make the progress that counts. A slow law (the
+// paper's lambda of 0.02-0.1) that descends steadily is not resting on the
+// box; a law that commands progress and gets none is stalled.
+#include <algorithm>
 #include <cmath>
 
 #include "stages/motion.hpp"
@@ -26,6 +35,39 @@ namespace vsgrasp::servo::stages {
 
 namespace {
 std::string mm_deg(double t, double r) { return fixed(t * 1e3, 2) + " mm, " + fixed(r * 180 / M_PI, 2) + " deg"; }
+
+// The time (s) the law's exponential decay at `rate` (1/s) takes from the
+// best error (or from the error, if a moved target raised it above the best)
+// to best - progress, the next value that counts as progress; infinite when
+// it cannot get there (best within progress of zero, or the law commands
+// nothing).
+double time_to_progress(double error, double best, double progress, double rate) {
+  const double goal = best - progress;
+  if (!std::isfinite(best)) return 0;  // the phase's first cycle
+  if (!(goal > 0) || !(rate > 0)) return INFINITY;
+  return std::log(std::max(error, best) / goal) / rate;
+}
+
+// The decay rate the law commands this cycle: its gain, scaled by the
+// saturation (which keeps the direction and shortens the step).
+double commanded_rate(const ArmPbvsOutput& out, const Eigen::VectorXd& saturated) {
+  const double raw = out.qdot.norm();
+  return raw > 0 ? out.gain * saturated.norm() / raw : 0.0;
+}
+
+// The arm joint nearest a limit, for the stall's reason.
+std::string nearest_limit(const Eigen::VectorXd& q, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  Eigen::Index j = 0;
+  double margin = INFINITY;
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const double m = std::min(q[i] - lower[i], upper[i] - q[i]);
+    if (m < margin) {
+      margin = m;
+      j = i;
+    }
+  }
+  return std::string(kArmJoints[static_cast<std::size_t>(j)]) + " " + fixed(margin * 180 / M_PI, 1) + " deg from its limit";
+}
 }  // namespace
 
 StageStep arm_servo(const StageContext& c, ArmServoScratch& s, const GraspPlan& plan, ArmPbvs& pbvs,
@@ -56,31 +98,56 @@ StageStep arm_servo(const StageContext& c, ArmServoScratch& s, const GraspPlan& 
                                                 " deg from its limit"};
     return step;
   }
+  const double rate = commanded_rate(out, step.motion.arm);
   if (s.phase == Phase::Approach) {
     // Above the grasp pose across the approach axis (h* x, y) and not tilted:
     // the rest of the height error is taken on the way down.
-    if (out.error.head<2>().norm() < k.approach_tolerance && er < k.settle_rotation) {
+    const double across = out.error.head<2>().norm();
+    if (across < k.approach_tolerance && er < k.settle_rotation) {
       s.phase = Phase::Descent;
       s.descent_since = c.now;
       s.best_error = INFINITY;
       s.progress_utime = c.now;
+      return step;
+    }
+    // No progress across the approach axis: the law commands motion that the
+    // arm does not make (a joint held off its limit by the avoidance, the arm
+    // at its reach). A target that moved (follow mode) raises the error: the
+    // window grows with the time the law needs to come back below its best.
+    if (across < s.best_error - k.approach_progress) {
+      s.best_error = across;
+      s.progress_utime = c.now;
+    }
+    const double stalled = static_cast<double>(c.now - s.progress_utime) * 1e-6;
+    const double window =
+        std::max(k.approach_stall_time, k.stall_margin * time_to_progress(across, s.best_error, k.approach_progress, rate));
+    if (stalled > window) {
+      step.motion.arm.setZero();
+      step.next = Transition{S::STATE_BASE_APPROACH,
+                             "stage 2 made no progress in Approach for " + fixed(stalled, 1) + " s: across " +
+                                 fixed(across * 1e3, 1) + " mm (best " + fixed(s.best_error * 1e3, 1) + " mm), " +
+                                 nearest_limit(q, c.kin.arm().lower(), c.kin.arm().upper())};
     }
     return step;
   }
 
   // Contact: the palm resting on the object's top stops the descent short of
   // a target that the trackers place a few mm low. The hand is then at the
-  // grasp height: no progress for contact_time, above the target (h* z > 0),
-  // within stall_translation. From then on the height is the contact's: the
-  // law runs on the error without its h* z (no pushing down, which drags and
-  // tilts the hand) and aligns the hand across the approach axis and in tilt.
+  // grasp height: no progress for contact_time (or stall_margin times the
+  // time the law needs for descent_progress, if longer), above the target
+  // (h* z > 0), within stall_translation. From then on the height is the
+  // contact's: the law runs on the error without its h* z (no pushing down,
+  // which drags and tilts the hand) and aligns the hand across the approach
+  // axis and in tilt.
   if (s.contact_since == 0) {
     if (et < s.best_error - k.descent_progress) {
       s.best_error = et;
       s.progress_utime = c.now;
     }
-    const bool resting = static_cast<double>(c.now - s.progress_utime) * 1e-6 > k.contact_time &&
-                         et < k.stall_translation && out.error[2] > 0 && er < k.settle_rotation;
+    const double window =
+        std::max(k.contact_time, k.stall_margin * time_to_progress(et, s.best_error, k.descent_progress, rate));
+    const bool resting = static_cast<double>(c.now - s.progress_utime) * 1e-6 > window && et < k.stall_translation &&
+                         out.error[2] > 0 && er < k.settle_rotation;
     if (resting) {
       s.contact_since = c.now;
       converged_cycles = 0;

@@ -100,6 +100,24 @@ std::optional<Transition> follow_object(const StageContext& c, GraspPlan& plan, 
   return std::nullopt;
 }
 
+Transition approach_stalled(const StageContext& c, const GraspPlan& plan, FollowCounts& counts, const std::string& stall) {
+  const ServoConfig& k = c.config;
+  const std::string same = ": a re-approach would stand the base where it stands";
+  if (!follows_object(k, S::STATE_ARM_SERVO, Phase::Approach))
+    return Transition{S::STATE_FAILED, stall + "; the object is latched" + same};
+  const vpHomogeneousMatrix tMo_look = c.kin.tMc(plan.head_at_latch) * plan.cMo_latched;
+  const double moved = plan.follow.anchored() ? ObjectFollow::distance(plan.follow.tMo(), tMo_look) : 0.0;
+  const std::string far = fixed(moved * 1e3, 0) + " mm";
+  if (moved <= k.base_tolerance_translation)
+    return Transition{S::STATE_FAILED, stall + "; the object moved " + far + " since the look" + same};
+  if (counts.reapproaches >= static_cast<uint64_t>(k.follow_max_reapproaches))
+    return Transition{S::STATE_FAILED, stall + "; the object moved " + far + ", after " +
+                                           std::to_string(counts.reapproaches) + " re-approaches"};
+  ++counts.reapproaches;
+  return Transition{S::STATE_BASE_APPROACH,
+                    stall + "; the object moved " + far + ": re-approach " + std::to_string(counts.reapproaches)};
+}
+
 bool retreat(const StageContext& c, FollowRetreat& r, const Eigen::VectorXd& q_carry, Motion* m) {
   const ServoConfig& k = c.config;
   *m = Motion{};

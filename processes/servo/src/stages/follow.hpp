@@ -40,6 +40,15 @@ void gate_base_object(const StageContext& c, BaseApproachScratch& s, FollowCount
 // contradicted the followed one.
 std::string follow_contradiction(const ServoState& s, const ServoConfig& config, State state);
 
+// ARM_SERVO's Approach made no progress (arm_servo.cpp asks for
+// BASE_APPROACH, `stall` saying why): the re-approach when it can gain
+// anything, else FAILED. It can in follow mode, within
+// follow_max_reapproaches, when the followed object has moved more than
+// base_tolerance_translation from the plan's look: stage 1 then stands the
+// base elsewhere. Latched, or with a box that has not moved, stage 1 would
+// stand the base where it stands, and the arm would stall again.
+Transition approach_stalled(const StageContext& c, const GraspPlan& plan, FollowCounts& counts, const std::string& stall);
+
 // BASE_APPROACH's cycles after a re-approach, the base still: the hand up by
 // follow_retreat_height (cartesian moves), then the arm to q_carry (joint
 // moves, to follow_retreat_carry_tolerance), each for at most

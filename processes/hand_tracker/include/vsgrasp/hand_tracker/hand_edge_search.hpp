@@ -7,9 +7,10 @@
 // so that one strong edge (a table's border) does not outweigh many weak
 // ones, averaged over the samples (0: no edge anywhere, towards 1: every
 // model edge on a contrasted image edge). The search walks a grid of camera-
-// frame translations around the joints' prediction (its uncertainty), keeps
-// the best few well apart, and climbs each locally in translation and
-// rotation: the starting poses for ViSP's fine tracking. The same score at
+// frame translations around the joints' prediction (its uncertainty), at the
+// predicted orientation and turned a few degrees about each axis, keeps the
+// best few of each orientation well apart, and climbs each locally in
+// translation and rotation: the starting poses for ViSP's fine tracking. The same score at
 // the tracked pose is a health check.
 #include <opencv2/core.hpp>
 #include <stdexcept>
@@ -48,10 +49,19 @@ HandEdgeModel load_hand_edge_model(const std::string& cao);
 struct HandEdgeSearchParams {
   double xy_half_m = 0.048;   // translation searched across the view, each way
   double xy_step_m = 0.004;
-  double z_half_m = 0.04;     // along the line of sight
+  double z_half_m = 0.02;     // along the line of sight (the climbs go farther)
   double z_step_m = 0.02;
+  // The grid is walked at the predicted orientation and turned by rot_deg
+  // each way about each camera axis (the joints' calibration error turns the
+  // hand too, 5-8 deg in the lab profile: a grid of translations alone then
+  // misses the hand by more than its edges' width). 0: translations only.
+  double rot_deg = 6;
+  // The grid's score samples the edges this far apart (half-size pixels);
+  // the climbs and the health check every sample_px.
+  double grid_sample_px = 6;
+  int candidates = 2;         // grid cells climbed per orientation (its best, well apart)
   int keep = 3;               // hypotheses handed to the fine tracker
-  double separation_m = 0.012;  // kept hypotheses at least this far apart
+  double separation_m = 0.012;  // climbed cells at least this far apart (or turned apart)
   double climb_step_m = 0.002, climb_step_rad = 0.025, climb_min_m = 0.0005;
   double contrast = 40;       // g0 of the saturation, Sobel units on the half-size image
   double sample_px = 2;       // sample spacing along an edge, half-size pixels
@@ -74,6 +84,8 @@ class HandEdgeSearch {
   const HandEdgeModel& model() const { return model_; }
 
  private:
+  // The agreement with samples every sample_px along the edges.
+  double score_on(const vpHomogeneousMatrix& cMh, double sample_px) const;
   double climb(vpHomogeneousMatrix& cMh, double start) const;
   HandEdgeModel model_;
   HandEdgeSearchParams params_;

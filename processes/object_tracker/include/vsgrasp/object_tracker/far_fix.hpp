@@ -19,7 +19,9 @@ inline constexpr const char* kFarTextureDetector = "far-texture";
 
 // Puts report.far on m if m is the INITIALISING answer of the image the
 // report was made on ("looking for the object": the initialiser ran and found
-// no pose) and there is a far fix; else m is left as it is. True if attached.
+// no pose) and there is a far fix; else m is left as it is, but for a far fix
+// refused for its range (DetectReport::far_refused), which that answer's
+// reason names. True if attached.
 bool attach_far_fix(tracked_pose_t& m, const DetectReport& report);
 
 }  // namespace vsgrasp::object

@@ -64,6 +64,14 @@ struct InitialiserParams {
   int far_min_inliers = 6;
   double far_reprojection_px = 3.0;     // in the image's px
   double far_min_distance = 0.9;        // m: nearer, the passes above must find it
+  // m: farther, a far fix (of either source) is refused (DetectReport::
+  // far_refused, FarFixCounts): what the head's view of the table can give.
+  // The paper's start puts the camera at most about 1.8 m from the box (the
+  // base 1.5 m from the table's near edge, the box 0.12 m behind it and up to
+  // 0.65 m aside); the texture search's range is good to about a fifth. A
+  // texture window of the minimum height (30 px: 2.8 m) is a patch of floor
+  // or wall texture, not the box.
+  double far_max_distance = 2.2;
   // No window gave a fix: the whole image upscaled by this, searched for the
   // far fix alone (the box's keypoints at 1.2-1.7 m are too small for pass 1
   // to vote for a window). <= 1: not searched.
@@ -81,6 +89,12 @@ struct InitialiserParams {
   FarTextureParams texture;  // its object size is set from the learned model's extent on load
 };
 
+// The far fixes given and refused since the initialiser was made (logged at exit).
+struct FarFixCounts {
+  uint64_t keypoints = 0, texture = 0;      // far fixes given, by source
+  uint64_t refused_far = 0, refused_near = 0;  // refused: beyond far_max_distance, within far_min_distance
+};
+
 // What the last detect() did (for benchmarks and logs).
 struct DetectReport {
   int pass = 0;               // 0: nothing found, 1: whole image, 2: an upscaled window
@@ -95,6 +109,10 @@ struct DetectReport {
   std::optional<vpHomogeneousMatrix> far;
   int far_inliers = 0;
   std::string far_source;     // "keypoints" or "texture" (far_texture.hpp), "" without a far fix
+  // Why the last far fix refused was refused ("" if none was): its range
+  // outside far_min_distance..far_max_distance. A refused texture candidate
+  // gives way to the next one within range.
+  std::string far_refused;
   std::vector<FarTextureCandidate> texture;  // the texture search's candidates, best first (when it ran)
 };
 
@@ -114,6 +132,7 @@ class KeypointInitialiser {
   std::size_t last_inliers() const { return static_cast<std::size_t>(report_.inliers); }
   const DetectReport& last_report() const { return report_; }
   const InitialiserParams& params() const { return params_; }
+  const FarFixCounts& far_counts() const { return far_counts_; }
 
   // "" if cMo, with these inliers (image px), fits the box; else why not.
   std::string implausible(const vpHomogeneousMatrix& cMo, const vpCameraParameters& cam,
@@ -141,7 +160,12 @@ class KeypointInitialiser {
   cv::Ptr<cv::DescriptorMatcher> matcher_;  // k-d trees on the reference descriptors
   std::vector<cv::Point3f> train_points_;
   cv::Point3f model_min_, model_max_;  // the reference points' bounding box (object frame)
+  // "" if a far fix at range d (m) is within far_min_distance..far_max_distance;
+  // else why not, counted and put on report_.far_refused.
+  std::string far_range_refused(double d, const char* source);
+
   DetectReport report_;
+  FarFixCounts far_counts_;
 };
 
 }  // namespace vsgrasp::object

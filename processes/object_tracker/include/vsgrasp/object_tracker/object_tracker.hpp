@@ -17,6 +17,7 @@
 
 #include "vsgrasp/camera_info_t.hpp"
 #include "vsgrasp/image_t.hpp"
+#include "vsgrasp/object_tracker/keypoint_anchor.hpp"
 #include "vsgrasp/tracked_pose_t.hpp"
 
 namespace vsgrasp::object {
@@ -56,6 +57,17 @@ struct ObjectTrackerParams {
   // points hold the pose only from frame to frame, and the edges bring it
   // back onto the box's outline.
   int refresh_frames = 0;
+  // With a camera motion (set_camera_motion): the tracker is moved to the
+  // predicted pose only when it moves the box's origin this many pixels or
+  // more in the image (half the moving edges' search range of models/box.xml),
+  // and on those frames the moving edges weigh this much against the KLT
+  // points (edge+klt; see process()).
+  double predicted_min_px = 8;
+  double predicted_edge_factor = 0;
+  // Drift correction by the initialiser's keypoints (keypoint_anchor.hpp):
+  // every anchor.every_frames TRACKING frames the image is searched and the
+  // tracker goes on from a detection that agrees with its pose (0: never).
+  AnchorParams anchor;
 };
 
 class ObjectTracker {
@@ -70,6 +82,13 @@ class ObjectTracker {
   const camera_info_t& camera() const { return info_; }
   const vpCameraParameters& pinhole() const { return cam_; }
   void set_initialiser(Initialiser init) { initialiser_ = std::move(init); }
+  // The camera's own motion between two capture times, c(to) M c(from), or
+  // nothing when it is not known (head_motion_prediction.hpp). Set, each
+  // image is tracked from the last tracked pose carried into its camera
+  // (vpMbGenericTracker::setPose before track): the box is static in the
+  // world while the head turns. Unset or nothing: from the last pose, as is.
+  using CameraMotion = std::function<std::optional<vpHomogeneousMatrix>(int64_t from_utime, int64_t to_utime)>;
+  void set_camera_motion(CameraMotion motion) { camera_motion_ = std::move(motion); }
 
   // Starts tracking from a known pose (the .pos file, a click, a test).
   void init_from_pose(const cv::Mat& gray, const vpHomogeneousMatrix& cMo);
@@ -94,6 +113,7 @@ class ObjectTracker {
     last_.reset();
     candidate_.reset();
     reseed_ = false;
+    anchor_.reset();
   }
   const vpHomogeneousMatrix& pose() const { return cMo_; }
   // Time of the last (re)initialisation, ms.
@@ -107,6 +127,10 @@ class ObjectTracker {
   double last_visible_fraction() const { return visible_fraction_; }
   // Frames reported occluded by the hand so far.
   uint64_t occluded_frames() const { return occluded_frames_; }
+  // The keypoint anchor's searches and verdicts so far.
+  const AnchorCounts& anchor_counts() const { return anchor_.counts(); }
+  // Frames the tracker was moved to the pose carried by the camera's motion.
+  uint64_t predicted_frames() const { return predicted_frames_; }
 
  private:
   tracked_pose_t make(int64_t source_utime, int8_t status, const std::string& reason) const;
@@ -120,6 +144,8 @@ class ObjectTracker {
   cv::Mat map1_, map2_;
   vpImage<unsigned char> I_;
   Initialiser initialiser_;
+  CameraMotion camera_motion_;
+  uint64_t predicted_frames_ = 0;
   bool initialised_ = false;
   vpHomogeneousMatrix cMo_;
   struct Last {
@@ -138,6 +164,7 @@ class ObjectTracker {
   double visible_fraction_ = 1.0;
   uint64_t occluded_frames_ = 0;
   int since_seed_ = 0;  // TRACKING frames since the features were seeded
+  KeypointAnchor anchor_;
   Eigen::Vector3d bbox_min_ = Eigen::Vector3d::Zero(), bbox_max_ = Eigen::Vector3d::Zero();
 };
 

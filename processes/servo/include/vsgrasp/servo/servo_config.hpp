@@ -214,6 +214,25 @@ struct ServoConfig {
   // tolerances, or after contact_settle_time.
   double contact_time = 0.4;          // s
   double contact_settle_time = 1.5;   // s
+  // Both stall rules of stage 2 (the contact above, the Approach's below)
+  // read "no progress" only when the law commanded clearly more than it got:
+  // the window without progress is at least stall_margin times the time the
+  // law's exponential decay, at the gain in force (scaled by the saturation),
+  // takes to make the progress that counts. At the servo's schedule that time
+  // is a few hundredths of a second (the windows stay contact_time and
+  // approach_stall_time); at the paper's lambda of 0.06 and 12 mm of error the
+  // hand descends 0.7 mm/s, and the contact window stretches to about 2 s
+  // instead of reading the slow descent as the palm resting on the box.
+  double stall_margin = 3.0;
+  // PBVS Approach without progress: the error across the approach axis not
+  // approach_progress smaller than its best for approach_stall_time (a joint
+  // held in the joint-limit avoidance's zone, the arm at its reach). Follow
+  // mode goes back to BASE_APPROACH (the re-approach, within
+  // follow_max_reapproaches) when the followed object has moved since the
+  // plan's look by more than base_tolerance_translation; otherwise nothing
+  // can be gained (stage 1 would stand the base where it stands): FAILED.
+  double approach_progress = 0.001;   // m
+  double approach_stall_time = 3.0;   // s
   double joint_danger_margin = 0.005; // rad from a limit: safe stop
   double arm_timeout = 60;          // s
 

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <array>
 #include <optional>
 #include <string>
 #include <variant>
@@ -88,6 +89,13 @@ struct GraspRun {
   std::optional<FollowRetreat> retreat;  // a re-approach's retreat still to do
 };
 
+// Why ACQUIRE refuses an object tracker's far fix (stages/acquire.cpp): its
+// ray does not go down to the box's plane; its own point (the ray at its
+// range) under the floor, or far above the table; the plane met far from its
+// range; there farther from the base than the start can put the box; near a
+// goal abandoned before.
+enum class FarRefusal { RayAbovePlane, BelowFloor, AboveTable, RangeDisagrees, BeyondReach, Abandoned, Count };
+
 // Per-stage scratch.
 struct AcquireScratch {
   int frames = 0;                  // consecutive TRACKING object images
@@ -111,6 +119,13 @@ struct AcquireScratch {
   int64_t far_utime = 0;                // source utime of the last far fix
   int64_t far_arrived_utime = 0;        // when the base stopped near far_goal (0: not yet)
   std::vector<Eigen::Vector2d> far_abandoned;  // goals reached without TRACKING: their fixes are ignored
+  // Fixes that do not agree with far_goal: the next goal once enough agree.
+  std::optional<Eigen::Vector2d> far_candidate;
+  int far_candidate_fixes = 0;
+  // The far fixes read, and those refused by FarRefusal (ACQUIRE's transition
+  // reason names them).
+  int far_fixes = 0;
+  std::array<int, static_cast<std::size_t>(FarRefusal::Count)> far_refused{};
 };
 struct BaseApproachScratch {
   Phase phase = Phase::Measure;           // Measure (PBVS), or LookOnce then OnOdometry (open loop)
@@ -132,7 +147,9 @@ struct ArmPrepareScratch {
 struct ArmServoScratch {
   Phase phase = Phase::Approach;   // Approach then Descent (PBVS), None (open loop)
   int64_t descent_since = 0;       // us (0: not descending)
-  double best_error = INFINITY;    // nearest the hand came to its target in the descent (m)
+  // Nearest the hand came to its target in the phase (m): across the approach
+  // axis in Approach, the whole translation in the descent.
+  double best_error = INFINITY;
   int64_t progress_utime = 0;      // when it last came nearer
   int64_t contact_since = 0;       // us: resting on the object's top since (0: not yet)
 };

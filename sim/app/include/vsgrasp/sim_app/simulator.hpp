@@ -156,9 +156,13 @@ class Simulator {
   long steps_per_state_ = 1;
   double next_capture_ = 0;  // sim seconds in the episode
   double fps_ = 15.0, latency_ = 0.0;
+  // A captured image waiting out the image latency, with the world as it was
+  // at its capture (its SIM_TRUTH: the truth of the instant the image shows,
+  // not of the later instant it is published at).
   struct Pending {
     double publish_at;
     image_t image;
+    sim_truth_t truth;
   };
   std::vector<Pending> pending_;
   // An image rendered ahead (render_ahead) for the capture at `utime` of `episode`.

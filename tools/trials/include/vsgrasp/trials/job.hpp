@@ -56,7 +56,13 @@ struct JobNetwork {
   // The scenario's hand plate (--hand-plate): "none" also starts the hand
   // tracker with --detector mbt (the hand's edges, no markers); "": the scenario's.
   std::string hand_plate;
+  // vsgrasp-hand-tracker --detector (--hand-detector): roundel, mbt or fused;
+  // "": hand_detector_for(hand_plate, "").
+  std::string hand_detector;
 };
+// The hand tracker's detector of a campaign: `detector` when given, else mbt
+// for the plate "none" and roundel otherwise (the tracker's default).
+std::string hand_detector_for(const std::string& hand_plate, const std::string& detector);
 
 // vsgrasp-sim --lockstep (or --realtime), both trackers and the servo on
 // `url`, all on sim time; with a link the simulator on net.robot_url and the

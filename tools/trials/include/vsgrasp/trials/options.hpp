@@ -73,6 +73,9 @@ struct TrialsOptions {
   std::string hand_mask;
   // --hand-plate roundel|qr|none: JobNetwork::hand_plate ("": the scenario's).
   std::string hand_plate;
+  // --hand-detector roundel|mbt|fused: JobNetwork::hand_detector ("": mbt
+  // with --hand-plate none, else roundel).
+  std::string hand_detector;
   // --disturb: the disturbances every reset asks the simulator to draw with
   // the trial's seed (parse_disturb; sim/README.md, "Disturbances").
   std::string disturb;

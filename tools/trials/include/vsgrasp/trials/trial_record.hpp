@@ -84,6 +84,11 @@ struct TrialRecord {
   // the machine could not keep up).
   int64_t stale_commands = 0, late_commands = 0, watchdog_stops = 0;
   double real_time_factor = kNaN;
+  // Frames a lockstep simulator stepped past without the controller's answer
+  // (SIM_STATUS.lockstep_timeouts over the trial): the trackers or the servo
+  // took longer than --lockstep-timeout of wall time, so the trial ran on as
+  // a slower machine's would (not 0 = its times depend on the load).
+  int64_t lockstep_timeouts = 0;
   // Wall seconds of the trial as the runner saw it: the whole of it (process
   // restarts, resets and the episode), and the reset alone (RESET to the
   // servo's IDLE in the new episode).

@@ -76,7 +76,7 @@ class TrialRecorder {
   std::string state_name_;
   int64_t state_entry_ = 0;
   bool have_baseline_ = false;
-  int64_t base_stale_ = 0, base_late_ = 0, base_watchdog_ = 0;
+  int64_t base_stale_ = 0, base_late_ = 0, base_watchdog_ = 0, base_lockstep_ = 0;
   double rtf_sum_ = 0;
   int rtf_n_ = 0;
   std::deque<sim_truth_t> truths_;
