@@ -47,6 +47,16 @@ void draw_box_and_light(sim::Scenario& s, double y_half, Draw u) {
   s.light_direction[2] = std::sin(lel);
   s.shadows = true;
 }
+// A striped box 5-9 cm wide and 6-20 cm tall on the table, 15-30 cm to the
+// side of the box (towards the table's middle), drawn in this order from u().
+template <class Draw>
+void add_distractor_box(sim::Scenario& s, Draw u) {
+  s.distractor = sim_scenario_t::DISTRACTOR_BOX;
+  s.distractor_size[0] = s.distractor_size[1] = 0.05 + 0.04 * u();
+  s.distractor_size[2] = 0.06 + 0.14 * u();
+  s.distractor_x = s.table_near_x + 0.17 + 0.15 * u();
+  s.distractor_y = s.box_y + (s.box_y > 0 ? -1 : 1) * (0.15 + 0.15 * u());
+}
 // The scene's gray image with the scenario's sensor noise, undistorted as the
 // tracker undistorts it before the initialiser.
 template <class Sim, class Info, class Noise>
@@ -191,13 +201,7 @@ TEST(FarFix, BeyondThePoseRangeTheFarFixPointsAtTheBox) {
   for (int i = 0; i < views; ++i) {
     sim::Scenario s;
     draw_box_and_light(s, 0.35, [&] { return U(rng); });
-    if (i % 2) {
-      s.distractor = sim_scenario_t::DISTRACTOR_BOX;
-      s.distractor_size[0] = s.distractor_size[1] = 0.05 + 0.04 * U(rng);
-      s.distractor_size[2] = 0.06 + 0.14 * U(rng);
-      s.distractor_x = s.table_near_x + 0.17 + 0.15 * U(rng);
-      s.distractor_y = s.box_y + (s.box_y > 0 ? -1 : 1) * (0.15 + 0.15 * U(rng));
-    }
+    if (i % 2) add_distractor_box(s, [&] { return U(rng); });
     const int band = i % 3;
     const double d = 1.1 + 0.2 * band + 0.2 * U(rng), bearing = (U(rng) - 0.5) * 0.6;
     s.robot_x = s.box_x - d * std::cos(bearing);
@@ -314,13 +318,7 @@ TEST(FarFix, NoFarFixBeyondWhatTheHeadsViewOfTheTableGives) {
   for (int i = 0; i < views; ++i) {
     sim::Scenario s;
     draw_box_and_light(s, 0.40, [&] { return U(rng); });
-    if (i % 2) {
-      s.distractor = sim_scenario_t::DISTRACTOR_BOX;
-      s.distractor_size[0] = s.distractor_size[1] = 0.05 + 0.04 * U(rng);
-      s.distractor_size[2] = 0.06 + 0.14 * U(rng);
-      s.distractor_x = s.table_near_x + 0.17 + 0.15 * U(rng);
-      s.distractor_y = s.box_y + (s.box_y > 0 ? -1 : 1) * (0.15 + 0.15 * U(rng));
-    }
+    if (i % 2) add_distractor_box(s, [&] { return U(rng); });
     const double d = 0.5 + U(rng) + (s.box_x - s.table_near_x), bearing = (U(rng) - 0.5) * 0.6;
     s.robot_x = s.box_x - d * std::cos(bearing);
     s.robot_y = s.box_y - d * std::sin(bearing);
