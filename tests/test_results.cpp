@@ -184,6 +184,27 @@ TEST(ResultsPage, MissingInputsAreNamedNotInvented) {
   EXPECT_EQ(page.find("| PBVS (sim) |"), std::string::npos);
 }
 
+TEST(ResultsPage, MarkerlessBesideTheRoundelsOnTheSameSeeds) {
+  TempDir d;
+  const ResultsInputs in = inputs(d.path);
+  EXPECT_NE(markerless_section(in).find("Not measured yet: the grasps without markers"), std::string::npos);
+  write_campaign(d.path / "table2-lab",
+                 {trial(0, "pbvs", 1000, true, 8.0, 0.8, 3), trial(1, "pbvs", 1001, true, 9.0, 1.0, 3),
+                  trial(2, "open-loop", 1000, false, NAN, NAN, 0)},
+                 "build/bin/vsgrasp-trials --trials 2 --compare-open-loop");
+  write_campaign(d.path / "markerless", {trial(0, "pbvs", 1000, true, 10.0, 1.5, 4), trial(1, "pbvs", 1001, false, NAN, NAN, 30)},
+                 "build/bin/vsgrasp-trials --trials 2 --hand-plate none");
+  const std::string s = markerless_section(in);
+  EXPECT_NE(s.find("| roundel plate, `--detector roundel` (Table 2's PBVS) | seeds 1000..1001 | 2 of 2 (100%) | 9.0 | 1.0, "),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find("| no plate, `--detector mbt` | seeds 1000..1001 | 1 of 2 (50%) | 10.0 | 1.5, "), std::string::npos) << s;
+  EXPECT_NE(s.find("the servo timed out in ARM_SERVO after # s (1)"), std::string::npos) << s;
+  EXPECT_NE(s.find("`build/bin/vsgrasp-trials --trials 2 --hand-plate none`"), std::string::npos) << s;
+  EXPECT_NE(s.find("Not measured yet: the markerless-fused campaign"), std::string::npos) << s;  // the row not run yet
+  EXPECT_NE(page_of(in).find("| no plate, `--detector mbt` |"), std::string::npos);
+}
+
 TEST(ResultsPage, LatencyFig2AndFig45FromTheirFiles) {
   TempDir d;
   fs::create_directories(d.path / "latency");

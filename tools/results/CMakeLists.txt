@@ -5,6 +5,7 @@ add_library(vsgrasp_results
   src/campaign.cpp
   src/sections.cpp
   src/disturbance_section.cpp
+  src/markerless_section.cpp
   src/figure_plots.cpp
   src/results_page.cpp)
 target_include_directories(vsgrasp_results PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -14,6 +14,8 @@
 #   disturb     vsgrasp-trials --disturb push and light,occluder, and undisturbed, lab profile, each with
 #               the servo following the object (latch_object: false) and latching it (true), same seeds;
 #               the push campaign also runs the open loop
+#   markerless  vsgrasp-trials --hand-plate none (the model-based hand tracker) and --hand-detector fused,
+#               lab profile, against table2's roundel PBVS on the same seeds
 # The stage times and Fig. 4 / 5 come from table2's lab campaign. --trials N
 # (default 100) trials per row; --quick: 3 trials per row, a small hand bench,
 # 1 latency trial. --page-only reruns nothing. Then vsgrasp-results writes
@@ -26,7 +28,7 @@ TRIALS=100
 JOBS=2
 QUICK=0
 PAGE_ONLY=0
-ONLY="table1,table2,fig2,latency,throughput,disturb"
+ONLY="table1,table2,fig2,latency,throughput,disturb,markerless"
 PROFILES="lab,paper"
 # The seeds of every row: trial i of every group uses SEED + i.
 SEED=1000
@@ -64,7 +66,7 @@ mkdir -p "$RUNS"
 say() { printf '[results] %s\n' "$*" >&2; }
 wanted() { [[ ",$ONLY," == *",$1,"* ]]; }
 for name in ${ONLY//,/ }; do
-  case "$name" in table1|table2|fig2|latency|throughput|disturb) ;; *) echo "results.sh: no campaign '$name'" >&2; exit 2 ;; esac
+  case "$name" in table1|table2|fig2|latency|throughput|disturb|markerless) ;; *) echo "results.sh: no campaign '$name'" >&2; exit 2 ;; esac
 done
 # The profiles vsgrasp-trials offers (--profile came with the paper scenario).
 has_profiles=0
@@ -143,6 +145,13 @@ if [ "$PAGE_ONLY" = 0 ]; then
       run_trials "undisturbed-$m" --trials "$TRIALS" --seed "$SEED" --mode pbvs --jobs "$JOBS" --no-plots \
         --servo-config "${RUNS#"$ROOT"/}/servo-$m.yaml" "${profile_lab[@]+"${profile_lab[@]}"}"
     done
+  fi
+  if wanted markerless; then
+    # The hand without markers (the model-based hand tracker) and the fused detector, on Table 2's lab seeds.
+    run_trials markerless --trials "$TRIALS" --seed "$SEED" --mode pbvs --hand-plate none --jobs "$JOBS" --no-plots \
+      "${profile_lab[@]+"${profile_lab[@]}"}"
+    run_trials markerless-fused --trials "$TRIALS" --seed "$SEED" --mode pbvs --hand-detector fused --jobs "$JOBS" \
+      --no-plots "${profile_lab[@]+"${profile_lab[@]}"}"
   fi
   if wanted latency; then
     run_trials latency --trials "$LATENCY_TRIALS" --seed "$SEED" --mode pbvs --realtime --latency --jobs 1 --no-plots \

@@ -6,7 +6,7 @@
 namespace vsgrasp::results {
 
 const std::vector<std::string>& section_names() {
-  static const std::vector<std::string> names = {"table1", "table2", "stages", "fig2", "fig45", "latency", "throughput", "disturbances"};
+  static const std::vector<std::string> names = {"table1", "table2", "stages", "fig2", "fig45", "latency", "throughput", "disturbances", "markerless"};
   return names;
 }
 
@@ -20,6 +20,7 @@ std::string render_section(const std::string& name, const ResultsInputs& in, boo
   if (name == "latency") return latency_section(in);
   if (name == "throughput") return throughput_section(in);
   if (name == "disturbances") return disturbances_section(in);
+  if (name == "markerless") return markerless_section(in);
   *known = false;
   return "";
 }

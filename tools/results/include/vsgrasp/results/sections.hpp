@@ -37,6 +37,9 @@ std::string latency_section(const ResultsInputs& in);
 // The disturbances (RUNS/disturb-*, RUNS/undisturbed-*): the servo that follows the object against the one
 // that latches it, the object's error under the hand, the commands from a LOST pose, one pushed trial.
 std::string disturbances_section(const ResultsInputs& in);
+// The hand without markers: the PBVS grasps of RUNS/table2-lab (roundels), RUNS/markerless (no
+// plate, the model-based hand tracker) and RUNS/markerless-fused (plate, fused detector), same seeds.
+std::string markerless_section(const ResultsInputs& in);
 // Wall time of the lab campaign and the lockstep simulator's speed (RUNS/sim-bench/sim_bench.json).
 std::string throughput_section(const ResultsInputs& in);
 
