@@ -163,7 +163,9 @@ if [ "$PAGE_ONLY" = 0 ]; then
     cmd=(build/bin/vsgrasp-hand-bench --only roundel,qr --seed 2024 "${HAND_BENCH_ARGS[@]+"${HAND_BENCH_ARGS[@]}"}")
     echo "${cmd[*]}" >"$RUNS/fig2/command.txt"
     say "${cmd[*]}"
-    "$BIN/vsgrasp-hand-bench" "${cmd[@]:1}" >"$RUNS/fig2/hand_bench.json" || { say "vsgrasp-hand-bench failed"; status=1; }
+    # --json: the figures to a file of their own (ViSP prints some warnings on stdout).
+    "$BIN/vsgrasp-hand-bench" "${cmd[@]:1}" --json "$RUNS/fig2/hand_bench.json" >&2 ||
+      { say "vsgrasp-hand-bench failed"; status=1; }
   fi
   if wanted throughput; then
     mkdir -p "$RUNS/sim-bench"
