@@ -47,6 +47,15 @@ void draw_box_and_light(sim::Scenario& s, double y_half, Draw u) {
   s.light_direction[2] = std::sin(lel);
   s.shadows = true;
 }
+// The far tests' simulator (the models' scene, rendered), its camera's
+// calibration and the pinhole of that calibration.
+struct FarScene {
+  sim::SimulatorOptions options = sim::options_for_models(source_path("models"), true);
+  sim::Simulator sim{options, {}};
+  camera_info_t info = sim::camera_info_of(options.camera_spec);
+  vpCameraParameters cam{info.K[0], info.K[4], info.K[2], info.K[5]};
+};
+
 // A striped box 5-9 cm wide and 6-20 cm tall on the table, 15-30 cm to the
 // side of the box (towards the table's middle), drawn in this order from u().
 template <class Draw>
@@ -77,10 +86,10 @@ cv::Mat render_undistorted(Sim& sim, const sim::Scenario& s, const Info& info, N
 // box (its centre inside the box's projected outline), never on the
 // distractor. Prints the detection rate and the direction error by distance.
 TEST(FarFix, TheTextureSearchFindsTheBoxFromAfarAndNotTheDistractor) {
-  const sim::SimulatorOptions o = sim::options_for_models(source_path("models"), true);
-  sim::Simulator sim(o, {});
-  const camera_info_t info = sim::camera_info_of(o.camera_spec);
-  const vpCameraParameters cam(info.K[0], info.K[4], info.K[2], info.K[5]);
+  FarScene scene;
+  sim::Simulator& sim = scene.sim;
+  const camera_info_t& info = scene.info;
+  const vpCameraParameters& cam = scene.cam;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(0, 1);
   cv::RNG noise(11);
@@ -185,10 +194,10 @@ TEST(FarFix, TheTextureSearchFindsTheBoxFromAfarAndNotTheDistractor) {
 TEST(FarFix, BeyondThePoseRangeTheFarFixPointsAtTheBox) {
   auto kp = std::make_shared<object::KeypointInitialiser>();
   kp->load(object::box_keypoints_path());
-  const sim::SimulatorOptions o = sim::options_for_models(source_path("models"), true);
-  sim::Simulator sim(o, {});
-  const camera_info_t info = sim::camera_info_of(o.camera_spec);
-  const vpCameraParameters cam(info.K[0], info.K[4], info.K[2], info.K[5]);
+  FarScene scene;
+  sim::Simulator& sim = scene.sim;
+  const camera_info_t& info = scene.info;
+  const vpCameraParameters& cam = scene.cam;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(0, 1);
   cv::RNG noise(7);
@@ -305,10 +314,10 @@ TEST(FarFix, NoFarFixBeyondWhatTheHeadsViewOfTheTableGives) {
   auto old = std::make_shared<object::KeypointInitialiser>(uncapped);
   kp->load(object::box_keypoints_path());
   old->load(object::box_keypoints_path());
-  const sim::SimulatorOptions o = sim::options_for_models(source_path("models"), true);
-  sim::Simulator sim(o, {});
-  const camera_info_t info = sim::camera_info_of(o.camera_spec);
-  const vpCameraParameters cam(info.K[0], info.K[4], info.K[2], info.K[5]);
+  FarScene scene;
+  sim::Simulator& sim = scene.sim;
+  const camera_info_t& info = scene.info;
+  const vpCameraParameters& cam = scene.cam;
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> U(0, 1);
   cv::RNG noise(13);

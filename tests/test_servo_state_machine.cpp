@@ -50,6 +50,17 @@ struct Fixture {
     }
     return sm->state() == s;
   }
+  // Cycles in ARM_SERVO until its Descent has the hand within `below` (m) of
+  // its target and more than `above` (m) over it, or max_cycles pass; the last cycle.
+  ServoCycle descend_until(double below, double above, int max_cycles) {
+    ServoCycle cy = cycle();
+    for (int i = 0; i < max_cycles && sm->state() == S::STATE_ARM_SERVO &&
+                    !(sm->servo_state().phase() == Phase::Descent && cy.status.error_translation < below &&
+                      cy.status.error[2] > above);
+         ++i)
+      cy = cycle();
+    return cy;
+  }
   std::string log() const {
     std::string out;
     for (const auto& t : transitions) out += "  " + t + "\n";
@@ -226,11 +237,7 @@ TEST(ServoStateMachine, HoldInTheDescentIsNotAContact) {
   Fixture f;
   f.start();
   ASSERT_TRUE(f.run_until(S::STATE_ARM_SERVO, 15 * 90)) << state_name(f.sm->state()) << "\n" << f.log();
-  ServoCycle cy = f.cycle();
-  for (int i = 0; i < 15 * 30 && !(f.sm->servo_state().phase() == Phase::Descent &&
-                                   cy.status.error_translation < 0.010 && cy.status.error[2] > 0.001);
-       ++i)
-    cy = f.cycle();
+  ServoCycle cy = f.descend_until(0.010, 0.001, 15 * 30);
   ASSERT_EQ(f.sm->state(), S::STATE_ARM_SERVO) << f.log();
   ASSERT_EQ(f.sm->servo_state().phase(), Phase::Descent) << f.log();
   // The arm stops (the robot's watchdog: the commands came late), then the
@@ -268,12 +275,7 @@ TEST(ServoStateMachine, ASlowLawDescendingSteadilyIsNotAContactAndABlockedOneIs)
     Fixture f(ServoMode::Pbvs, cfg);
     f.start();
     ASSERT_TRUE(f.run_until(S::STATE_ARM_SERVO, 15 * 90)) << state_name(f.sm->state()) << "\n" << f.log();
-    ServoCycle cy = f.cycle();
-    for (int i = 0; i < 15 * 120 && f.sm->state() == S::STATE_ARM_SERVO &&
-                    !(f.sm->servo_state().phase() == Phase::Descent && cy.status.error_translation < 0.0125 &&
-                      cy.status.error[2] > 0.005);
-         ++i)
-      cy = f.cycle();
+    ServoCycle cy = f.descend_until(0.0125, 0.005, 15 * 120);
     ASSERT_EQ(f.sm->servo_state().phase(), Phase::Descent) << f.log();
     ASSERT_GT(cy.status.error[2], 0.005) << "the hand above its target";
     ASSERT_LT(cy.status.gain, 0.1) << "the paper's gain";
@@ -321,12 +323,7 @@ TEST(ServoStateMachine, TheServosScheduleReadsABlockedDescentAsAContactAtOnce) {
   Fixture f;
   f.start();
   ASSERT_TRUE(f.run_until(S::STATE_ARM_SERVO, 15 * 90)) << state_name(f.sm->state()) << "\n" << f.log();
-  ServoCycle cy = f.cycle();
-  for (int i = 0; i < 15 * 30 && f.sm->state() == S::STATE_ARM_SERVO &&
-                  !(f.sm->servo_state().phase() == Phase::Descent && cy.status.error_translation < 0.008 &&
-                    cy.status.error[2] > 0.003);
-       ++i)
-    cy = f.cycle();
+  ServoCycle cy = f.descend_until(0.008, 0.003, 15 * 30);
   ASSERT_EQ(f.sm->servo_state().phase(), Phase::Descent) << f.log();
   const int64_t blocked = f.world.utime;
   int64_t contact = 0;
