@@ -337,6 +337,91 @@ TEST(HandMbtEdgeSearch, ScoresTheTruePoseAboveShiftedOnes) {
   EXPECT_LT(search.score(truth), 0.01);
 }
 
+TEST(HandMbtEdgeSearch, RefineLeavesAPoseWithNoEdgesToGoOntoAlone) {
+  HandScene scene;
+  HandEdgeSearch search(load_hand_edge_model(source_path("models/hand.cao")), HandEdgeSearchParams{});
+  vpCameraParameters cam(scene.info.K[0], scene.info.K[4], scene.info.K[2], scene.info.K[5]);
+  const vpHomogeneousMatrix truth = scene.cMh(scene.camera(0.4, 0.3, 0.1));
+  search.set_image(scene.gray(scene.camera(0.4, 0.3, 0.1)), cam);
+  vpHomogeneousMatrix at = truth;
+  const HandEdgeSearch::Refinement seen = search.refine(at);
+  EXPECT_GT(seen.sites, 40);
+  EXPECT_GT(seen.matched, 0.5) << "the model's edges at the truth lie on the image's";
+  // A plain image: nothing to refine onto, the pose stays.
+  search.set_image(cv::Mat(scene.info.height, scene.info.width, CV_8UC1, cv::Scalar(90)), cam);
+  vpHomogeneousMatrix same = truth;
+  const HandEdgeSearch::Refinement r = search.refine(same);
+  EXPECT_FALSE(r.moved);
+  EXPECT_EQ(r.matched, 0);
+  EXPECT_LT(translation_distance(same, truth), 1e-12);
+}
+
+TEST(HandMbtDetector, TheSubPixelRefinementTurnsViSPsPoseNearerTheHand) {
+  // ViSP's moving edges sit on whole pixels; the refinement interpolates the
+  // image's edges between pixels. On the bench (two seeds, about 120 tracked
+  // views each) it takes 0.4-0.5 deg off each view's orientation error (the
+  // median of the pairs); the position gain is 1 mm on one seed and none on
+  // the other (the model's edges put the hand 4-5 mm too far even at the
+  // truth, processes/README.md). Here: 4 views, the orientation.
+  HandScene scene;
+  double sum_t[2] = {0, 0}, sum_r[2] = {0, 0};
+  for (bool refine : {false, true}) {
+    MbtHandParams p = params();
+    p.refine = refine;
+    MbtHandDetector det(p);
+    det.set_camera(scene.info);
+    for (double d : {0.3, 0.4})
+      for (double tilt : {0.2, 0.5}) {
+        const Eigen::Isometry3d wMc = scene.camera(d, tilt, 0.2);
+        const vpHomogeneousMatrix truth = scene.cMh(wMc);
+        det.reset();
+        det.set_prediction(predicted(truth, 0.010, 2 * M_PI / 180));
+        const tracked_pose_t m = det.process(scene.gray(wMc), 5);
+        ASSERT_EQ(m.status, tracked_pose_t::STATUS_TRACKING) << m.reason;
+        if (refine) {
+          EXPECT_GT(det.refinement().sites, 40);
+          EXPECT_GT(det.refinement().matched, 0.3) << "d " << d << " tilt " << tilt;
+        } else {
+          EXPECT_EQ(det.refinement().sites, 0);
+        }
+        sum_t[refine] += translation_distance(to_vp(m.pose), truth);
+        sum_r[refine] += rotation_distance(to_vp(m.pose), truth);
+      }
+  }
+  std::printf("mean error on 4 views: %.2f mm %.2f deg without the refinement, %.2f mm %.2f deg with\n", sum_t[0] / 4 * 1000,
+              sum_r[0] / 4 * 180 / M_PI, sum_t[1] / 4 * 1000, sum_r[1] / 4 * 180 / M_PI);
+  EXPECT_LT(sum_r[1], sum_r[0]);
+  EXPECT_LT(sum_t[1], sum_t[0] + 4 * 0.001) << "no more than 1 mm farther on average";
+}
+
+TEST(HandMbtDetector, ABarAcrossTheBackOfTheHandHidesPartOfItNotAllOfIt) {
+  // A dark bar (a cable, a finger of the other hand) across the back: the
+  // face is plain where it is not hidden. Without that rule it is LOST as
+  // "not plain", as the floor's tiles are.
+  HandScene scene;
+  const Eigen::Isometry3d wMc = scene.camera(0.35, 0.3, 0.1);
+  const vpHomogeneousMatrix truth = scene.cMh(wMc);
+  cv::Mat img = scene.gray(wMc);
+  const Eigen::Vector3d back = wMc.inverse() * scene.wMm.translation();
+  const double u = scene.info.K[0] * back.x() / back.z() + scene.info.K[2];
+  cv::rectangle(img, cv::Rect(static_cast<int>(u) - 4, 0, 18, img.rows), cv::Scalar(40), cv::FILLED);
+  for (double fraction : {0.6, 1.0}) {
+    MbtHandParams p = params();
+    p.min_back_plain_fraction = fraction;
+    MbtHandDetector det(p);
+    det.set_camera(scene.info);
+    det.set_prediction(predicted(truth, 0.010, 2 * M_PI / 180));
+    const tracked_pose_t m = det.process(img, 9);
+    if (fraction < 1) {
+      ASSERT_EQ(m.status, tracked_pose_t::STATUS_TRACKING) << m.reason;
+      EXPECT_LT(translation_distance(to_vp(m.pose), truth), 0.008);
+    } else {
+      EXPECT_EQ(m.status, tracked_pose_t::STATUS_LOST);
+      EXPECT_NE(m.reason.find("not plain"), std::string::npos) << m.reason;
+    }
+  }
+}
+
 TEST(HandFused, RoundelsWhenAllFourAreSeenTheModelOtherwiseAndTheyAgree) {
   HandScene scene;
   const HandPlateLayout layout = load_hand_plate_layout(source_path("models/hand_plate.yaml"));

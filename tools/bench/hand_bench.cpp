@@ -100,7 +100,14 @@ int main(int argc, char** argv) {
   app.add_flag("--mbt-no-coarse", no_coarse, "mbt: ViSP from the prediction alone, no edge-agreement search first");
   app.add_option("--mbt-keep", mp.search.keep, "mbt: hypotheses of the coarse search tracked finely")->capture_default_str();
   app.add_option("--mbt-min-agreement", mp.min_edge_agreement, "mbt: edge agreement below which the pose is LOST")->capture_default_str();
-  std::string dump, json_file;
+  app.add_option("--mbt-plain-fraction", mp.min_back_plain_fraction,
+                 "mbt: a back that varies is plain if this fraction lies near its median (1: off)")->capture_default_str();
+  bool no_refine = false;
+  app.add_flag("--mbt-no-refine", no_refine, "mbt: ViSP's pose as it is, no sub-pixel refinement after it");
+  std::string dump, json_file, per_view_csv;
+  app.add_option("--per-view", per_view_csv,
+                 "mbt: one CSV line per view and case (distance, tilt, condition, status, errors in the camera frame, "
+                 "health figures) to this file");
   app.add_option("--dump", dump, "write the images a detector missed in the working range to this folder");
   app.add_option("--json", json_file,
                  "write the JSON to this file instead of standard output (ViSP prints its degenerate cases, \"the "
@@ -332,6 +339,7 @@ int main(int argc, char** argv) {
     mp.config = hand_config;
     mp.features = mbt_features;
     mp.coarse_search = !no_coarse;
+    mp.refine = !no_refine;
     hand::MbtHandDetector mbt(mp);
     mbt.set_camera(info);
     std::mt19937 prng(seed + 1);
@@ -360,10 +368,18 @@ int main(int argc, char** argv) {
     struct Sample {
       std::map<std::string, std::vector<double>> err_mm, err_deg;
       std::map<std::string, int> detected, total;
-      std::vector<double> init_ms, track_ms, init_cpu_ms, track_cpu_ms, iterations, agreement_right, agreement_wrong;
+      std::vector<double> init_ms, track_ms, init_cpu_ms, track_cpu_ms, iterations, agreement_right, agreement_wrong, matched_right,
+          matched_wrong;
+      int within_10mm = 0;
       std::map<std::string, int> reasons;
     };
     std::map<std::string, Sample> by_case;
+    std::ofstream csv;
+    if (!per_view_csv.empty()) {
+      csv.open(per_view_csv);
+      csv << "case,view,condition,distance_m,tilt_deg,status,err_mm,err_deg,ex_mm,ey_mm,ez_mm,agreement,edge_sites,"
+             "projection_error_deg,from_prediction_cpu_ms,matched,residual_px,refined,reason\n";
+    }
     for (const View& v : set) {
       ++index;
       if (v.distance < 0.25 || v.distance > 0.5) continue;
@@ -395,6 +411,21 @@ int main(int argc, char** argv) {
         ++S.total[v.condition];
         ++S.total["all"];
         const bool ok = m.status == tracked_pose_t::STATUS_TRACKING;
+        if (csv.is_open()) {
+          const vpHomogeneousMatrix est = to_vp(m.pose);
+          const bool t = ok;
+          std::string why = m.reason;
+          std::replace(why.begin(), why.end(), ',', ';');
+          char line[512];
+          std::snprintf(line, sizeof line, "%s,%zu,%s,%.3f,%.1f,%s,%.2f,%.2f,%.2f,%.2f,%.2f,%.3f,%d,%.1f,%.1f,%.3f,%.2f,%d,", c.name, index,
+                        v.condition.c_str(), v.distance, v.tilt * 180 / M_PI, t ? "TRACKING" : "LOST",
+                        t ? 1000 * translation_distance(est, truth) : -1.0, t ? 180 / M_PI * rotation_distance(est, truth) : -1.0,
+                        t ? 1000 * (est[0][3] - truth[0][3]) : 0.0, t ? 1000 * (est[1][3] - truth[1][3]) : 0.0,
+                        t ? 1000 * (est[2][3] - truth[2][3]) : 0.0, mbt.edge_agreement(), m.nfeatures_edge, m.reprojection_error,
+                        S.init_cpu_ms.back(), mbt.refinement().matched, mbt.refinement().residual_px,
+                        mbt.refinement().moved ? 1 : 0);
+          csv << line << why << "\n";
+        }
         if (!ok) {
           ++S.reasons[m.reason.substr(0, m.reason.find_first_of("0123456789"))];
           if (verbose)
@@ -407,6 +438,8 @@ int main(int argc, char** argv) {
         const vpHomogeneousMatrix est = to_vp(m.pose);
         // The edge agreement of a pose within 10 mm of the truth, and of one farther.
         (translation_distance(est, truth) < 0.010 ? S.agreement_right : S.agreement_wrong).push_back(mbt.edge_agreement());
+        (translation_distance(est, truth) < 0.010 ? S.matched_right : S.matched_wrong).push_back(mbt.refinement().matched);
+        S.within_10mm += translation_distance(est, truth) < 0.010;
         for (const std::string& k : {v.condition, std::string("all")}) {
           S.err_mm[k].push_back(1000 * translation_distance(est, truth));
           S.err_deg[k].push_back(180 / M_PI * rotation_distance(est, truth));
@@ -427,6 +460,11 @@ int main(int argc, char** argv) {
       report::Json j;
       j["views"] = S.total["all"];
       j["detection_rate"] = rounded(S.total["all"] ? double(S.detected["all"]) / S.total["all"] : 0.0, 4);
+      // Without the occluder's views (the bar across the image may hide the hand), as the roundels' working range.
+      const int seen = S.total["all"] - S.total["occlusion"], seen_detected = S.detected["all"] - S.detected["occlusion"];
+      j["detection_rate_no_occluder"] = rounded(seen ? double(seen_detected) / seen : 0.0, 4);
+      // TRACKING and within 10 mm of the truth: a detection that is right.
+      j["within_10mm_rate"] = rounded(S.total["all"] ? double(S.within_10mm) / S.total["all"] : 0.0, 4);
       j["position_error_mm"] = {{"median", rounded(percentile(S.err_mm["all"], 0.5), 3)}, {"p95", rounded(percentile(S.err_mm["all"], 0.95), 3)}};
       j["orientation_error_deg"] = {{"median", rounded(percentile(S.err_deg["all"], 0.5), 3)},
                                     {"p95", rounded(percentile(S.err_deg["all"], 0.95), 3)}};
@@ -444,6 +482,9 @@ int main(int argc, char** argv) {
       j["edge_agreement_tracked"] = {
           {"within_10mm", {{"n", S.agreement_right.size()}, {"p05", rounded(percentile(S.agreement_right, 0.05), 3)}, {"median", rounded(percentile(S.agreement_right, 0.5), 3)}}},
           {"farther", {{"n", S.agreement_wrong.size()}, {"median", rounded(percentile(S.agreement_wrong, 0.5), 3)}, {"p95", rounded(percentile(S.agreement_wrong, 0.95), 3)}}}};
+      j["edge_sites_matched_tracked"] = {
+          {"within_10mm", {{"n", S.matched_right.size()}, {"p05", rounded(percentile(S.matched_right, 0.05), 3)}, {"median", rounded(percentile(S.matched_right, 0.5), 3)}}},
+          {"farther", {{"n", S.matched_wrong.size()}, {"median", rounded(percentile(S.matched_wrong, 0.5), 3)}, {"p95", rounded(percentile(S.matched_wrong, 0.95), 3)}}}};
       j["lost_reasons"] = report::Json::object();
       for (const auto& [r, n] : S.reasons) j["lost_reasons"][r] = n;
       d["cases"][c.name] = j;

@@ -1,5 +1,6 @@
 #include "vsgrasp/hand_tracker/mbt_hand_detector.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <Eigen/Geometry>
@@ -153,12 +154,35 @@ std::string MbtHandDetector::back_of_hand_check() const {
   if (cv::countNonZero(in_mask) < 30 || cv::countNonZero(band) < 30) return "the back of the hand is out of the image";
   cv::Scalar mean_in, sd_in;
   cv::meanStdDev(img, mean_in, sd_in, in_mask);
-  const double mean_band = cv::mean(img, band)[0];
-  if (sd_in[0] > params_.max_back_stddev)
-    return "the back of the hand is not plain (grey levels vary by " + fixed(sd_in[0], 0) + ", at most " +
-           fixed(params_.max_back_stddev, 0) + ")";
-  if (std::abs(mean_in[0] - mean_band) < params_.min_back_contrast)
-    return "the back of the hand does not stand out (" + fixed(std::abs(mean_in[0] - mean_band), 0) + " grey levels from around it, at least " +
+  double level_in = mean_in[0], level_band = cv::mean(img, band)[0];
+  if (sd_in[0] > params_.max_back_stddev) {
+    // Plain where it is not hidden: most of the face within half the spread
+    // of its median grey level (a finger or a cable across a plain face),
+    // and then the medians compared, not the means the occluder pulls.
+    auto median_of = [&](const cv::Mat& mask) {
+      std::vector<unsigned char> v;
+      for (int y = 0; y < img.rows; ++y) {
+        const unsigned char *m = mask.ptr<unsigned char>(y), *g = img.ptr<unsigned char>(y);
+        for (int x = 0; x < img.cols; ++x)
+          if (m[x]) v.push_back(g[x]);
+      }
+      std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+      return std::make_pair(static_cast<double>(v[v.size() / 2]), v);
+    };
+    const auto [median_in, levels] = median_of(in_mask);
+    std::size_t plain = 0;
+    for (unsigned char g : levels) plain += std::abs(g - median_in) <= 0.5 * params_.max_back_stddev;
+    const double fraction = static_cast<double>(plain) / static_cast<double>(levels.size());
+    if (fraction < params_.min_back_plain_fraction)
+      return "the back of the hand is not plain (grey levels vary by " + fixed(sd_in[0], 0) + ", at most " +
+             fixed(params_.max_back_stddev, 0) + "; " + fixed(100 * fraction, 0) + "% within " +
+             fixed(0.5 * params_.max_back_stddev, 0) + " of the median, at least " + fixed(100 * params_.min_back_plain_fraction, 0) +
+             "%)";
+    level_in = median_in;
+    level_band = median_of(band).first;
+  }
+  if (std::abs(level_in - level_band) < params_.min_back_contrast)
+    return "the back of the hand does not stand out (" + fixed(std::abs(level_in - level_band), 0) + " grey levels from around it, at least " +
            fixed(params_.min_back_contrast, 0) + ")";
   return "";
 }
@@ -202,6 +226,7 @@ tracked_pose_t MbtHandDetector::process(const cv::Mat& gray, int64_t utime) {
   edge_ = klt_ = 0;
   projection_error_ = 0;
   iterations_ = 0;
+  refinement_ = {};
   auto done = [&](tracked_pose_t m) {
     m.processing_us = wall_utime() - t0;
     return m;
@@ -249,6 +274,7 @@ tracked_pose_t MbtHandDetector::process(const cv::Mat& gray, int64_t utime) {
     unsigned edge, klt;
     double pe, agreement;
     std::string why;
+    HandEdgeSearch::Refinement refinement;
   };
   std::optional<Result> best, first;
   int iterations = 0;
@@ -257,9 +283,9 @@ tracked_pose_t MbtHandDetector::process(const cv::Mat& gray, int64_t utime) {
     Result r;
     try {
       fine(s0, recover);
-      r = {cMh_, edge_, klt_, projection_error_, search_->score(cMh_), health(recover, pred)};
+      r = {cMh_, edge_, klt_, projection_error_, search_->score(cMh_), health(recover, pred), refinement_};
     } catch (const vpException& e) {
-      r = {s0, 0, 0, 0, 0, std::string("tracking failed: ") + e.getStringMessage()};
+      r = {s0, 0, 0, 0, 0, std::string("tracking failed: ") + e.getStringMessage(), {}};
     }
     iterations += iterations_;
     if (!first) first = r;
@@ -272,6 +298,7 @@ tracked_pose_t MbtHandDetector::process(const cv::Mat& gray, int64_t utime) {
   klt_ = r.klt;
   projection_error_ = r.pe;
   edge_agreement_ = r.agreement;
+  refinement_ = r.refinement;
   if (!r.why.empty()) {
     reset();
     return done(make(utime, tracked_pose_t::STATUS_LOST, r.why + (hypotheses_ > 1 ? " (best of " + std::to_string(hypotheses_) + " hypotheses)" : "")));
@@ -327,6 +354,8 @@ void MbtHandDetector::fine(const vpHomogeneousMatrix& start, bool recover) {
     ++iterations_;
   }
   tracker_->getPose(cMh_);
+  refinement_ = {};
+  if (params_.refine) refinement_ = search_->refine(cMh_);
   edge_ = tracker_->getNbFeaturesEdge();
   klt_ = params_.features == "edge+klt" ? tracker_->getNbFeaturesKlt() : 0;
   projection_error_ = tracker_->getProjectionError();

@@ -15,6 +15,7 @@
 #include <opencv2/core.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
@@ -65,6 +66,17 @@ struct HandEdgeSearchParams {
   double climb_step_m = 0.002, climb_step_rad = 0.025, climb_min_m = 0.0005;
   double contrast = 40;       // g0 of the saturation, Sobel units on the half-size image
   double sample_px = 2;       // sample spacing along an edge, half-size pixels
+  // The sub-pixel refinement (refine()): on the full-size image, sites every
+  // refine_sample_px along the model's edges, each searched refine_range_px
+  // each way across its edge for the gradient's peak (interpolated between
+  // pixels), and the pose moved by robust Gauss-Newton steps onto them.
+  double refine_sample_px = 4;
+  double refine_range_px = 4;
+  int refine_iterations = 4;
+  double refine_min_gradient = 24;  // Sobel units (3x3, full size): weaker peaks are no edge
+  int refine_min_sites = 40;
+  // A refinement that moves the pose farther went onto other edges: not taken.
+  double refine_max_move_m = 0.02, refine_max_turn_deg = 5;
 };
 
 class HandEdgeSearch {
@@ -80,16 +92,34 @@ class HandEdgeSearch {
   };
   // Best first, at most params.keep, each climbed to its local best.
   std::vector<Hypothesis> search(const vpHomogeneousMatrix& predicted) const;
+  // The pose moved onto the image's edges to a fraction of a pixel: ViSP's
+  // moving edges sit on whole pixels, which on the hand's silhouette is a
+  // scale error (a depth error of 1% of the distance). Each site's edge is
+  // the gradient's peak across the projected model edge, interpolated
+  // between pixels; Tukey-weighted Gauss-Newton in the camera frame. Returns
+  // the fraction of sites that found an edge within a pixel at the end (0
+  // and cMh unchanged when too few sites found one: refine_min_sites).
+  struct Refinement {
+    double matched = 0;   // fraction of the sites within 1 px of an edge at the end
+    double residual_px = 0;  // median distance of those sites to their edge
+    int sites = 0;
+    bool moved = false;
+  };
+  Refinement refine(vpHomogeneousMatrix& cMh) const;
   const HandEdgeSearchParams& params() const { return params_; }
   const HandEdgeModel& model() const { return model_; }
 
  private:
+  // The model's edges seen at cMh (faces turned to the camera, cylinders' limbs), camera frame.
+  std::vector<std::pair<cv::Point3d, cv::Point3d>> segments(const vpHomogeneousMatrix& cMh) const;
   // The agreement with samples every sample_px along the edges.
   double score_on(const vpHomogeneousMatrix& cMh, double sample_px) const;
   double climb(vpHomogeneousMatrix& cMh, double start) const;
   HandEdgeModel model_;
   HandEdgeSearchParams params_;
   cv::Mat gx_, gy_;  // half-size gradients (float)
+  cv::Mat full_;  // the full-size image, for refine()
+  double fpx_ = 0, fpy_ = 0, fu0_ = 0, fv0_ = 0;  // full-size intrinsics
   double px_ = 0, py_ = 0, u0_ = 0, v0_ = 0;  // half-size intrinsics
 };
 

@@ -66,6 +66,10 @@ struct MbtHandParams {
   // mean differ from a 6 px band around the face by min_back_contrast.
   double max_back_stddev = 20;
   double min_back_contrast = 15;
+  // A face that varies more is still plain where not hidden (a finger, a
+  // cable across it) if this fraction of it lies within max_back_stddev / 2
+  // of its median; the medians are then compared for the contrast. 1: off.
+  double min_back_plain_fraction = 0.6;
   // Off where the back carries the marker plate (--detector fused).
   bool back_check = true;
   // Coarse to fine from a prediction: the edge-agreement search over the
@@ -76,6 +80,10 @@ struct MbtHandParams {
   HandEdgeSearchParams search;
   // Health: the model's edges at the tracked pose must lie on image edges.
   double min_edge_agreement = 0.3;
+  // After ViSP, the pose moved onto the image's edges to a fraction of a
+  // pixel (HandEdgeSearch::refine: ViSP's moving edges sit on whole pixels,
+  // which on the hand's silhouette puts it 1% of the distance too far).
+  bool refine = true;
 };
 
 class MbtHandDetector {
@@ -103,6 +111,9 @@ class MbtHandDetector {
   int iterations() const { return iterations_; }
   // Edge agreement (0..1, hand_edge_search.hpp) of the last frame's pose.
   double edge_agreement() const { return edge_agreement_; }
+  // The refinement's figures on the last frame's pose (matched: the fraction
+  // of its edge sites within a pixel of an image edge; 0 when not refined).
+  const HandEdgeSearch::Refinement& refinement() const { return refinement_; }
   // Hypotheses the fine tracker was started from on the last frame.
   int hypotheses() const { return hypotheses_; }
   const char* name() const { return "mbt"; }
@@ -138,6 +149,7 @@ class MbtHandDetector {
   std::unique_ptr<HandEdgeSearch> search_;
   cv::Mat undistorted_;
   double edge_agreement_ = 0;
+  HandEdgeSearch::Refinement refinement_;
   int hypotheses_ = 0;
   double projection_error_ = 0;
   unsigned edge_ = 0, klt_ = 0;
