@@ -48,6 +48,57 @@ TEST(KeypointAnchor, TakesADetectionNearTheTrackedPose) {
   EXPECT_EQ(a.counts().not_found, 1u);
 }
 
+TEST(KeypointAnchor, RefusesADetectionLyingOnItsSideHoweverOftenItRepeats) {
+  AnchorParams p;
+  p.every_frames = 10;
+  KeypointAnchor a(p);
+  // The tracked box upright; the keypoints twice alike on a pose 35 mm away
+  // and tipped 100 deg about the camera's x axis (the box on its side).
+  const vpHomogeneousMatrix tracked = at(0, 0, 0.40);
+  const vpHomogeneousMatrix side(0.0, 0.035, 0.40, 100 * M_PI / 180, 0, 0);
+  EXPECT_NEAR(tilt_between(side, tracked), 100 * M_PI / 180, 1e-9);
+  EXPECT_EQ(a.decide(side, tracked), AnchorVerdict::Kept);
+  EXPECT_FALSE(a.due());  // not waited for: no search on the next image
+  EXPECT_EQ(a.decide(side, tracked), AnchorVerdict::Kept);
+  EXPECT_EQ(a.counts().tilted, 2u);
+  EXPECT_EQ(a.counts().moved, 0u);
+  EXPECT_NE(a.last_reason().find("tilted 100 deg"), std::string::npos) << a.last_reason();
+  // Turned about its own vertical (the model's z) by as much: a box that slid
+  // and turned on the table, taken when the next image agrees.
+  const vpHomogeneousMatrix turned = tracked * vpHomogeneousMatrix(0.03, 0.02, 0, 0, 0, 100 * M_PI / 180);
+  EXPECT_NEAR(tilt_between(turned, tracked), 0, 1e-9);
+  EXPECT_EQ(a.decide(turned, tracked), AnchorVerdict::Kept);
+  EXPECT_EQ(a.decide(turned, tracked), AnchorVerdict::Moved);
+  // Tilted by less than the bound: the tracker's own tilt error, not refused.
+  const vpHomogeneousMatrix leaning(0.0, 0.0, 0.41, 0.25, 0, 0);
+  EXPECT_EQ(a.decide(leaning, tracked), AnchorVerdict::Anchored);
+  EXPECT_EQ(a.counts().tilted, 2u);
+  p.max_tilt_rad = 0;
+  EXPECT_THROW(KeypointAnchor{p}, std::invalid_argument);
+}
+
+TEST(KeypointAnchor, SearchesEarlyWhenThePoseLeftThePredictionAtMostEveryFewFrames) {
+  AnchorParams p;
+  p.every_frames = 15;
+  p.early_min_frames = 3;
+  KeypointAnchor a(p);
+  std::vector<bool> due;
+  // Departed on every frame: a search every third frame, not every frame.
+  for (int i = 0; i < 7; ++i) due.push_back(a.due(true));
+  EXPECT_EQ(due, (std::vector<bool>{false, false, true, false, false, true, false}));
+  EXPECT_EQ(a.counts().early, 2u);
+  // Not departed: the period alone (the 7th frame above counts towards it).
+  for (int i = 0; i < 13; ++i) EXPECT_FALSE(a.due(false)) << i;
+  EXPECT_TRUE(a.due(false));
+  EXPECT_EQ(a.counts().early, 2u);
+  // early_m <= 0: never early.
+  p.early_m = 0;
+  KeypointAnchor off(p);
+  for (int i = 0; i < 14; ++i) EXPECT_FALSE(off.due(true)) << i;
+  EXPECT_TRUE(off.due(true));
+  EXPECT_EQ(off.counts().early, 0u);
+}
+
 TEST(KeypointAnchor, AFarDetectionIsOnlyTakenWhenTheNextImageFindsItAgain) {
   AnchorParams p;
   p.every_frames = 10;
@@ -179,4 +230,79 @@ TEST(KeypointAnchor, TakesTheTrackerBackOntoTheBoxFromAnOffsetItsFeaturesHold) {
   EXPECT_EQ(on.not_tracking, 0);
   std::printf("8 mm seeding offset, last 10 of 45 frames: without the anchor %.1f mm, with it %.1f mm\n", off.last_mm,
               on.last_mm);
+}
+
+namespace {
+struct PushRun {
+  AnchorCounts counts;
+  double last_mm = 1e9;  // the last frame's error against the box's true pose
+  int tracking = 0;
+};
+
+// A static camera 0.40 m from the box; the tracker initialised by its
+// keypoints, the periodic anchor out of the way (every 1000 frames); from
+// frame 10 the simulator pushes the box 3 cm across the table at 0.1 m/s.
+PushRun track_a_push(double early_m, const std::shared_ptr<KeypointInitialiser>& kp) {
+  const sim::SimulatorOptions o = sim::options_for_models(source_path("models"), true);
+  sim::Simulator sim(o, {});
+  sim::Scenario s;
+  s.robot_x = -3.0;
+  s.box_yaw = 0.5;
+  sim.reset(s, 1);
+  const Eigen::Isometry3d wMo0 = sim.world().box_pose();
+  const Eigen::Vector3d eye = wMo0.translation() + 0.40 * Eigen::Vector3d(-0.62, 0.25, 0.74).normalized();
+  Eigen::Isometry3d wMc = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d z = (wMo0.translation() - eye).normalized(), x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  wMc.linear().col(0) = x;
+  wMc.linear().col(1) = z.cross(x);
+  wMc.linear().col(2) = z;
+  wMc.translation() = eye;
+  ObjectTrackerParams p;
+  p.model = source_path("models/box.cao");
+  p.config = source_path("models/box.xml");
+  p.anchor.every_frames = 1000;
+  p.anchor.early_m = early_m;
+  ObjectTracker tr(p);
+  tr.set_camera(sim::camera_info_of(o.camera_spec));
+  tr.set_initialiser([kp](const vpImage<unsigned char>& I, const vpCameraParameters& c) { return kp->detect(I, c); });
+  tr.set_camera_motion([](int64_t, int64_t) { return std::optional<vpHomogeneousMatrix>(vpHomogeneousMatrix()); });
+  const int steps = std::max(1, static_cast<int>(std::lround(1.0 / 15 / sim.world().dt())));
+  cv::RNG rng(7);
+  PushRun r;
+  for (int f = 0; f < 40; ++f) {
+    if (f == 10) EXPECT_EQ(sim.world().push_box(0.0, 0.03, 0.1), "");
+    for (int i = 0; i < steps; ++i) sim.world().step();
+    sim::ImageEffects fx;
+    fx.noise_sigma = 1.0;
+    cv::Mat g;
+    cv::cvtColor(sim.renderer()->render(sim.world(), wMc, fx, rng), g, cv::COLOR_BGR2GRAY);
+    const tracked_pose_t m = tr.process(g, f * 66666);
+    if (m.status != tracked_pose_t::STATUS_TRACKING) continue;
+    ++r.tracking;
+    const vpHomogeneousMatrix truth = to_vp(to_pose(Eigen::Isometry3d(wMc.inverse() * sim.world().box_pose())));
+    r.last_mm = 1000 * translation_distance(to_vp(m.pose), truth);
+  }
+  r.counts = tr.anchor_counts();
+  EXPECT_GT((sim.world().box_pose().translation() - wMo0.translation()).norm(), 0.02);  // the box did move
+  return r;
+}
+}  // namespace
+
+TEST(KeypointAnchor, SearchesEarlyWhenTheTrackedBoxLeavesWhereTheKeypointsSawIt) {
+  auto kp = std::make_shared<KeypointInitialiser>();
+  kp->load(box_keypoints_path());
+  const PushRun early = track_a_push(0.006, kp), never = track_a_push(0, kp);
+  // The push moved the tracked box away from the keypoints' pose: searched
+  // before the period, and the keypoints agreed (the tracker followed).
+  EXPECT_GE(early.counts.early, 1u);
+  EXPECT_GE(early.counts.anchored + early.counts.moved, 1u);
+  EXPECT_EQ(early.counts.tilted, 0u);
+  EXPECT_GT(early.tracking, 25);
+  EXPECT_LT(early.last_mm, 5.0);
+  // early_m 0: no search at all within the 40 frames.
+  EXPECT_EQ(never.counts.early, 0u);
+  EXPECT_EQ(never.counts.searches, 0u);
+  std::printf("3 cm push: %lu early searches (%lu anchored), last error %.1f mm; without early searches %.1f mm\n",
+              static_cast<unsigned long>(early.counts.early), static_cast<unsigned long>(early.counts.anchored),
+              early.last_mm, never.last_mm);
 }

@@ -18,18 +18,28 @@ std::string mm_deg(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b) {
 
 KeypointAnchor::KeypointAnchor(const AnchorParams& params) : params_(params) {
   if (params_.every_frames < 0) throw std::invalid_argument("anchor every_frames must be >= 0");
+  if (!(params_.max_tilt_rad > 0)) throw std::invalid_argument("anchor max_tilt_rad must be positive");
   if (!(params_.agree_m > 0 && params_.agree_rad > 0 && params_.confirm_m > 0 && params_.confirm_rad > 0))
     throw std::invalid_argument("anchor bounds must be positive");
 }
 
-bool KeypointAnchor::due() {
+bool KeypointAnchor::due(bool departed) {
   if (params_.every_frames <= 0) return false;
-  if (retry_ || ++since_ >= params_.every_frames) {
+  ++since_;
+  const bool early = departed && params_.early_m > 0 && since_ >= std::max(1, params_.early_min_frames);
+  if (retry_ || since_ >= params_.every_frames || early) {
+    if (early && !retry_ && since_ < params_.every_frames) ++counts_.early;
     since_ = 0;
     retry_ = false;
     return true;
   }
   return false;
+}
+
+double tilt_between(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b) {
+  // The model's z axis of each, in the camera frame: the third columns.
+  const double dot = a[0][2] * b[0][2] + a[1][2] * b[1][2] + a[2][2] * b[2][2];
+  return std::acos(std::clamp(dot, -1.0, 1.0));
 }
 
 AnchorVerdict KeypointAnchor::decide(const std::optional<vpHomogeneousMatrix>& found, const vpHomogeneousMatrix& tracked) {
@@ -39,6 +49,13 @@ AnchorVerdict KeypointAnchor::decide(const std::optional<vpHomogeneousMatrix>& f
   if (!found) {
     ++counts_.not_found;
     reason_.clear();
+    return AnchorVerdict::Kept;
+  }
+  if (const double tilt = tilt_between(*found, tracked); tilt > params_.max_tilt_rad) {
+    // Not the box standing on the table: refused, and not waited for either.
+    ++counts_.tilted;
+    reason_ = "keypoints " + mm_deg(*found, tracked) + " from the tracked pose, tilted " +
+              std::to_string(std::lround(180 / M_PI * tilt)) + " deg: refused";
     return AnchorVerdict::Kept;
   }
   if (translation_distance(*found, tracked) <= params_.agree_m && rotation_distance(*found, tracked) <= params_.agree_rad) {

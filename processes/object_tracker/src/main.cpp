@@ -74,6 +74,18 @@ int main(int argc, char** argv) {
                  "search the keypoints every N TRACKING frames and go on from their pose when it agrees (0: never)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--anchor-max-tilt", params.anchor.max_tilt_rad,
+                 "rad: refuse a keypoint pose whose vertical turned this much from the tracked one (the box stands)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--anchor-early", params.anchor.early_m,
+                 "m: search the keypoints early when the tracked pose leaves their last pose (carried by the camera's motion) by this much (0: never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--anchor-early-frames", params.anchor.early_min_frames,
+                 "the early keypoint searches at most once in this many TRACKING frames")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--init-pose", init_pose, "initial pose, ViSP .pos (tx ty tz thetaux thetauy thetauz)");
   std::string init_click;
   app.add_option("--init-click", init_click, "manual initialisation: click the points of this .init file (needs a display)");
@@ -335,7 +347,8 @@ int main(int argc, char** argv) {
   log_info(processed, " frames, ", tracked, " tracked, ", skipped, " skipped as stale");
   if (const AnchorCounts& a = tracker->anchor_counts(); a.searches > 0)
     log_info("keypoint anchor: ", a.searches, " searches, ", a.anchored, " anchored, ", a.moved, " moved, ", a.disagreed,
-             " disagreed, ", a.not_found, " found nothing");
+             " disagreed, ", a.not_found, " found nothing, ", a.tilted, " refused as tilted; ", a.early,
+             " searched early (the pose left the keypoints' last one)");
   if (kp)
     log_info("far fixes: ", kp->far_counts().keypoints, " from keypoints, ", kp->far_counts().texture, " from the texture search; refused: ",
              kp->far_counts().refused_far, " beyond ", kp->params().far_max_distance, " m, ", kp->far_counts().refused_near, " within ",

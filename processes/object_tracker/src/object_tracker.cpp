@@ -89,6 +89,7 @@ void ObjectTracker::init_from_pose(const cv::Mat& gray, const vpHomogeneousMatri
   cMo_ = cMo;
   initialised_ = true;
   last_.reset();
+  keypoints_.reset();
 }
 
 void ObjectTracker::init_click(const cv::Mat& gray, const std::string& init_file) {
@@ -103,6 +104,7 @@ void ObjectTracker::init_click(const cv::Mat& gray, const std::string& init_file
   tracker_->getPose(cMo_);
   initialised_ = true;
   last_.reset();
+  keypoints_.reset();
 }
 
 tracked_pose_t ObjectTracker::make(int64_t source_utime, int8_t status, const std::string& reason) const {
@@ -191,6 +193,7 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
     cMo_ = *init;
     initialised_ = true;
     last_.reset();
+    keypoints_ = Last{*init, utime};
     reinit = true;
   }
   // The box is static in the world: the last tracked pose carried into this
@@ -296,7 +299,18 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
   // The drift correction (keypoint_anchor.hpp): the keypoints' pose of this
   // image, when it agrees, is where the tracker goes on from; two that agree
   // with each other and not with the tracker restart it there.
-  if (initialiser_ && anchor_.due()) {
+  // Early when the tracked pose left where the box would be had it stood still
+  // since the keypoints last saw it (their pose carried by the camera's motion
+  // since; without it, this frame's prediction): the box pushed, or the
+  // moving edges and KLT points sliding along the line of sight under the hand.
+  bool departed = false;
+  if (!reinit && params_.anchor.early_m > 0) {
+    vpHomogeneousMatrix expected = held;
+    if (keypoints_ && camera_motion_)
+      if (const std::optional<vpHomogeneousMatrix> cMc = camera_motion_(keypoints_->utime, utime)) expected = *cMc * keypoints_->cMo;
+    departed = translation_distance(expected, cMo_) >= params_.anchor.early_m;
+  }
+  if (initialiser_ && anchor_.due(departed)) {
     std::optional<vpHomogeneousMatrix> found;
     try {
       const AnchorWindow w = anchor_window(I_, cam_, cMo_, bbox_min_, bbox_max_, params_.anchor.window_margin);
@@ -308,6 +322,7 @@ tracked_pose_t ObjectTracker::process(const cv::Mat& gray, int64_t utime) {
       tracker_->initFromPose(I_, *found);
       cMo_ = *found;
       last_ = Last{cMo_, utime};
+      keypoints_ = last_;
       since_seed_ = 0;
     }
     if (v == AnchorVerdict::Moved)

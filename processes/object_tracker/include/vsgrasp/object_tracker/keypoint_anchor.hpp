@@ -46,6 +46,22 @@ struct AnchorParams {
   // cost in proportion to the pixels: at 0.4 m the window is about a sixth
   // of the image). <= 0: the whole image.
   double window_margin = 0.5;
+  // A detection whose vertical (the model's z axis) has turned by more than
+  // this from the tracked pose's is refused, however often it repeats: the box
+  // stands on the table, it slides and turns about the vertical, it does not
+  // lie down. With the hand over the box the keypoints match the box's
+  // texture on a pose lying on its side, twice alike (lab push trials: 32-147
+  // mm, 70-109 deg off, 94-102 deg tilted, re-anchored the tracker there).
+  double max_tilt_rad = 0.35;
+  // An early search, before every_frames, when the tracked pose left where
+  // the box would be had it stood still since the keypoints last saw it
+  // (ObjectTracker: their last pose carried by the camera's motion since) by
+  // early_m or more: a push, or the moving edges and KLT points sliding along
+  // the line of sight under the hand (lab: 6-27 mm in a frame, held up to
+  // every_frames frames); at most once in early_min_frames frames (each
+  // search costs one keypoint detection). early_m <= 0: never early.
+  double early_m = 0.006;
+  int early_min_frames = 1;
 };
 
 // The window of I the search looks at (AnchorParams::window_margin) around
@@ -64,6 +80,10 @@ AnchorWindow anchor_window(const vpImage<unsigned char>& I, const vpCameraParame
                            const Eigen::Vector3d& bbox_min, const Eigen::Vector3d& bbox_max, double margin,
                            int min_side = 96);
 
+// The angle between the model's z axes of two poses (rad): how far one is
+// tilted from the other.
+double tilt_between(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b);
+
 enum class AnchorVerdict {
   Kept,      // nothing found, or a first detection away from the tracked pose: go on tracking
   Anchored,  // the detection agrees with the tracked pose: go on from the detection
@@ -72,6 +92,8 @@ enum class AnchorVerdict {
 
 struct AnchorCounts {
   uint64_t searches = 0, anchored = 0, moved = 0, not_found = 0, disagreed = 0;
+  uint64_t tilted = 0;  // refused: the detection's vertical turned by more than max_tilt_rad
+  uint64_t early = 0;   // searches made early, for a departure from the predicted pose
 };
 
 class KeypointAnchor {
@@ -79,7 +101,10 @@ class KeypointAnchor {
   explicit KeypointAnchor(const AnchorParams& params = {});
   // Counts one TRACKING frame; true when its image is to be searched (every
   // every_frames frames, and on the frame after a disagreeing detection).
-  bool due();
+  // `departed`: this frame's tracked pose left the keypoints' last one (carried
+  // by the camera's motion) by early_m or more: a search now, if
+  // early_min_frames have passed since the last.
+  bool due(bool departed = false);
   // What the search of a frame found, against the pose tracked on that frame.
   AnchorVerdict decide(const std::optional<vpHomogeneousMatrix>& found, const vpHomogeneousMatrix& tracked);
   // After a loss or a (re)initialisation: the count starts again and a

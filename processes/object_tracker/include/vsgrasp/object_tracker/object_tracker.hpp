@@ -112,6 +112,7 @@ class ObjectTracker {
     initialised_ = false;
     last_.reset();
     candidate_.reset();
+    keypoints_.reset();
     reseed_ = false;
     anchor_.reset();
   }
@@ -154,6 +155,7 @@ class ObjectTracker {
   };
   std::optional<Last> last_;
   std::optional<Last> candidate_;  // a first keypoint pose waiting for a second to agree
+  std::optional<Last> keypoints_;  // the last pose the keypoints gave (initialisation, anchor)
   double projection_error_ = 0, last_init_ms_ = 0;
   unsigned edge_ = 0, klt_ = 0;
   // The hand mask: hand_ as given, mask_ what ViSP keeps a pointer to (true:
