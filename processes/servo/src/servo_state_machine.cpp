@@ -348,8 +348,11 @@ ServoCycle ServoStateMachine::step(int64_t now, int64_t source_utime) {
     follow(now);
     if (s_.running()) guard(now);
     run_stage(now, c);
-    // A transition to a safe stop or HOLD in this cycle zeroes everything at once.
+    // A transition to a safe stop or HOLD in this cycle zeroes everything at
+    // once; HOLD from BASE_APPROACH turns the head back to the box (hold.hpp).
     if (!s_.running() || s_.state == S::STATE_HOLD) c.stop();
+    if (s_.state == S::STATE_HOLD && offset_)
+      c.head = stages::hold_head({config_, kin_, *offset_, s_.inputs, now, s_.time_in_state(now)}, s_);
     count_follow(c, now);
   }
   c.send_hand = s_.run.hand_ordered;

@@ -19,7 +19,9 @@
 // (the camera's latency), and the head turns with the base's motion
 // (feed-forward of the commanded twist on the object's bearing) as well as
 // towards the object, so that it stays in view while the base drives and
-// turns; the head yaw ACQUIRE's search left is thereby taken along.
+// turns; the head yaw ACQUIRE's search left is thereby taken along. The last
+// tracked object is kept in the odometry frame (wMo_seen): HOLD turns the head
+// back there when the tracker loses it (hold.cpp).
 #include <algorithm>
 #include <cmath>
 
@@ -63,6 +65,7 @@ StageStep base_approach(const StageContext& c, BaseApproachScratch& s, GraspRun&
     v *= k.base_min_linear / speed;  // the rotation scaled alike: the direction is kept
   step.motion.base = saturate_keep_direction(v, Eigen::Vector3d(k.base_max_linear, k.base_max_linear, k.base_max_angular));
   if (!c.open_loop()) {
+    s.wMo_seen = wMb(robot) * c.kin.bMc(head_at(c, c.in.object.source_utime)) * c.in.object.M;
     // The object's bearing in the base frame moves with the base's twist:
     // p' = -(vx, vy) - wz x p; the head yaw follows it, on top of pointing.
     const double px = bMo[0][3], py = bMo[1][3], vx = step.motion.base[0], vy = step.motion.base[1],

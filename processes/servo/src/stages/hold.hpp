@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "stages/stage.hpp"
 #include "vsgrasp/servo/servo_config.hpp"
 #include "vsgrasp/servo/servo_state.hpp"
 
@@ -25,5 +26,13 @@ Guard guard(const ServoState& s, const ServoConfig& config, int64_t now);
 
 // The time-out of each running state (s); no time-out for the others.
 double state_timeout(State s, const ServoConfig& config);
+
+// The head's velocity in HOLD (s.state HOLD): zero, but for a PBVS
+// BASE_APPROACH held without its object (not TRACKING, the joint readings
+// fresh, after HOLD's first 0.5 s), where the head turns back towards
+// the last tracked object (BaseApproachScratch::wMo_seen; the base stands
+// still and the box with it), so that the tracker can find it again where a
+// knock of the head (or the base's last turn) took it out of view.
+Eigen::Vector2d hold_head(const StageContext& c, const ServoState& s);
 
 }  // namespace vsgrasp::servo::stages

@@ -135,6 +135,7 @@ struct BaseApproachScratch {
   // odometry frame, and the odometry readings of the last second (utime, x, y, yaw).
   ObjectFollow follow;
   std::vector<std::pair<int64_t, Eigen::Vector3d>> odometry;
+  std::optional<vpHomogeneousMatrix> wMo_seen;  // PBVS: the last tracked object (odometry frame), HOLD looks there
 };
 struct ArmPrepareScratch {
   Phase phase = Phase::HeadToTaught;      // HeadToTaught, Look, Rise, Across
