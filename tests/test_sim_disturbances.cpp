@@ -89,6 +89,35 @@ TEST(SimDisturbances, APushSlidesTheBoxByTheCommandedAmount) {
   EXPECT_EQ(sim.status().grasp_outcome, sim_status_t::OUTCOME_NONE);
 }
 
+// Pushed square on a face, the box stands on its narrowest base (43 mm, its
+// centre of mass 70 mm up): it tips backwards from about 3 m/s^2. A push that
+// started at full speed tipped it (seed 1007 of the push campaign); the
+// push's reference speeds up at 1.5 m/s^2, so at every allowed speed and
+// along every face the box slides upright, all the way.
+TEST(SimDisturbances, APushSquareOnAFaceSlidesTheBoxUpright) {
+  for (const double speed : {0.1, 0.5})
+    for (const Eigen::Vector2d d : {Eigen::Vector2d(0.04, 0), Eigen::Vector2d(0, -0.04), Eigen::Vector2d(-0.04, 0)}) {
+      Simulator sim(options(false), {});
+      Scenario s;
+      sim.reset(s, 3);
+      for (int i = 0; i < 120; ++i) sim.step();
+      const Eigen::Vector2d start = box_xy(sim);
+      ASSERT_TRUE(sim.on_control(push(d.x(), d.y(), speed)));
+      double min_up = 1;
+      for (int i = 0; i < 2 * 240; ++i) {
+        sim.step();
+        min_up = std::min(min_up, sim.world().box_pose().linear()(2, 2));
+      }
+      const Eigen::Vector2d moved = box_xy(sim) - start;
+      SCOPED_TRACE("push (" + std::to_string(d.x()) + ", " + std::to_string(d.y()) + ") at " + std::to_string(speed));
+      std::printf("push of (%.0f, %.0f) mm at %.1f m/s: largest tilt %.1f deg, moved %.1f mm\n", 1e3 * d.x(),
+                  1e3 * d.y(), speed, std::acos(std::min(1.0, min_up)) * 180 / M_PI, 1e3 * moved.norm());
+      EXPECT_GT(min_up, std::cos(3 * M_PI / 180));  // never tilted 3 deg
+      EXPECT_LT((moved - d).norm(), 0.003);
+      EXPECT_EQ(sim.status().grasp_outcome, sim_status_t::OUTCOME_NONE);
+    }
+}
+
 // A ten times heavier box, faster: it still gets there, the table's
 // friction stops it when the push ends (no drift), and a push under way does
 // not survive a reset.

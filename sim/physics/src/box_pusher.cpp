@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace vsgrasp::sim {
 
@@ -11,18 +12,38 @@ void BoxPusher::start(const Eigen::Vector2d& from, const Eigen::Vector2d& d, dou
   d_ = d;
   speed_ = speed;
   t0_ = t0;
-  duration_ = d.norm() / speed;
+  const double length = d.norm();
+  // Full speed needs speed^2 / a of the length to speed up and slow down.
+  peak_ = std::min(speed, std::sqrt(kAcceleration * length));
+  ramp_ = peak_ / kAcceleration;
+  duration_ = ramp_ + length / peak_;
 }
 
+namespace {
+// Distance along the push and speed at time tau of a trapezoid: `ramp` s at
+// `a` up to `peak`, cruise, `ramp` s down, `duration` s in all.
+std::pair<double, double> trapezoid(double tau, double a, double ramp, double peak, double duration) {
+  if (tau <= 0) return {0.0, 0.0};
+  const double length = peak * (duration - ramp);
+  if (tau >= duration) return {length, 0.0};
+  if (tau < ramp) return {0.5 * a * tau * tau, a * tau};
+  const double left = duration - tau;
+  if (left < ramp) return {length - 0.5 * a * left * left, a * left};
+  return {0.5 * a * ramp * ramp + peak * (tau - ramp), peak};
+}
+}  // namespace
+
 Eigen::Vector2d BoxPusher::reference(double t) const {
-  const double s = std::clamp((t - t0_) / duration_, 0.0, 1.0);
-  return from_ + s * d_;
+  const double length = d_.norm();
+  if (length <= 0) return from_;
+  const double s = trapezoid(t - t0_, kAcceleration, ramp_, peak_, duration_).first;
+  return from_ + (s / length) * d_;
 }
 
 Eigen::Vector2d BoxPusher::reference_velocity(double t) const {
-  const double tau = t - t0_;
-  if (tau < 0 || tau >= duration_) return Eigen::Vector2d::Zero();
-  return d_ * (speed_ / d_.norm());
+  const double length = d_.norm();
+  if (length <= 0) return Eigen::Vector2d::Zero();
+  return (trapezoid(t - t0_, kAcceleration, ramp_, peak_, duration_).second / length) * d_;
 }
 
 Eigen::Vector2d BoxPusher::force(double t, const Eigen::Vector2d& p, const Eigen::Vector2d& v, double mass,
