@@ -141,7 +141,6 @@ vsgrasp_add_test(test_servo_state_machine SOURCES test_servo_state_machine.cpp L
 vsgrasp_add_test(test_servo_follow SOURCES test_servo_follow.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
 vsgrasp_add_test(test_servo_search SOURCES test_servo_search.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
 vsgrasp_add_test(test_far_approach SOURCES test_far_approach.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
-vsgrasp_add_test(test_servo_stage1_guards SOURCES test_servo_stage1_guards.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)
 vsgrasp_add_test(test_servo_needs SOURCES test_servo_needs.cpp LIBS vsgrasp_servo)
 vsgrasp_add_test(test_servo_pairing SOURCES test_servo_pairing.cpp LIBS vsgrasp_servo)
 vsgrasp_add_test(test_servo_visp SOURCES test_servo_visp.cpp LIBS vsgrasp_servo vsgrasp_sim_scenario)

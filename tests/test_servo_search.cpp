@@ -1,8 +1,8 @@
 // Stage 1 from afar on the kinematic world: ACQUIRE's head search (within the
 // joint limits, stops once the box is found, the base turned towards it, a
 // base turn when the box is behind) and BASE_APPROACH from 1.5 m and 30 deg
-// (converges, fast; the open loop too), and the lab's short approach well
-// under 3 s.
+// (converges, fast; the open loop too), the lab's short approach well
+// under 3 s, and HOLD's head turning back to a box lost in BASE_APPROACH.
 #include <gtest/gtest.h>
 
 #include "servo_world.hpp"
@@ -135,4 +135,36 @@ TEST(ServoSearch, ShortApproachOfTheLabIsWellUnderThreeSeconds) {
   EXPECT_LT(base_s, 2.0) << r.log();
   EXPECT_LT(r.base_miss(), 0.012);
   std::printf("lab-like start: BASE_APPROACH %.2f s, %.1f mm off\n", base_s, 1000 * r.base_miss());
+}
+
+// A guard of stage 1 from the paper profile's failures: a HOLD of BASE_APPROACH
+// without the object turns the head back to where it was last tracked (a knock
+// of the head took the box out of view, and the head stood still for the whole
+// hold_timeout).
+TEST(ServoSearch, HoldInBaseApproachTurnsTheHeadBackToTheLastTrackedBox) {
+  Stage1Run r(-0.45, 0.05, 0.1);
+  r.world.head << -0.4, -0.1;
+  ASSERT_TRUE(r.run_until(S::STATE_BASE_APPROACH, 10)) << r.log();
+  for (int i = 0; i < 10 && r.sm->state() == S::STATE_BASE_APPROACH; ++i) r.cycle();
+  ASSERT_EQ(r.sm->state(), S::STATE_BASE_APPROACH) << r.log();
+  // The head knocked down and aside: the box out of view.
+  r.world.head << 0.9, 0.6;
+  ASSERT_FALSE(test::ServoWorld::in_image(r.world.cMo()));
+  const Eigen::Vector3d base_at_knock = r.world.base;
+  ASSERT_TRUE(r.run_until(S::STATE_HOLD, r.t() + 1)) << r.log();
+  // In HOLD: the base stands, the head turns until the box is in view again, then BASE_APPROACH resumes.
+  bool back_in_view = false;
+  int hold_cycles = 0;
+  while (r.t() < 30 && r.sm->state() == S::STATE_HOLD) {
+    const ServoCycle cy = r.cycle();
+    if (r.sm->state() != S::STATE_HOLD) break;  // resumed in this cycle: BASE_APPROACH's motion
+    EXPECT_TRUE(cy.commands.base.isZero());
+    EXPECT_TRUE(cy.commands.arm.isZero());
+    ++hold_cycles;
+    back_in_view = back_in_view || test::ServoWorld::in_image(r.world.cMo());
+  }
+  EXPECT_TRUE(back_in_view);
+  EXPECT_GT(hold_cycles, 2);
+  EXPECT_LT((r.world.base - base_at_knock).norm(), 0.05);
+  EXPECT_TRUE(r.run_until(S::STATE_ARM_PREPARE, 40)) << state_name(r.sm->state()) << "\n" << r.log();
 }
