@@ -295,12 +295,12 @@ HandEdgeSearch::Refinement HandEdgeSearch::refine(vpHomogeneousMatrix& cMh) cons
   const int margin = R + 16;
   box = cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) & cv::Rect(0, 0, full_.cols, full_.rows);
   if (box.width < 8 || box.height < 8) return out;
-  cv::Mat smooth, fgx_, fgy_;
+  cv::Mat smooth, fgx, fgy;
   cv::GaussianBlur(full_(box), smooth, cv::Size(3, 3), 0.8);
-  cv::Sobel(smooth, fgx_, CV_32F, 1, 0, 3);
-  cv::Sobel(smooth, fgy_, CV_32F, 0, 1, 3);
+  cv::Sobel(smooth, fgx, CV_32F, 1, 0, 3);
+  cv::Sobel(smooth, fgy, CV_32F, 0, 1, 3);
   const double ox = box.x, oy = box.y;  // image = box + (ox, oy)
-  const int W = fgx_.cols, H = fgx_.rows;
+  const int W = fgx.cols, H = fgx.rows;
   // The gradient across direction n at (x, y), bilinear between pixels.
   auto across = [&](double x, double y, double nx, double ny) {
     x -= ox;
@@ -312,7 +312,7 @@ HandEdgeSearch::Refinement HandEdgeSearch::refine(vpHomogeneousMatrix& cMh) cons
       const float* r1 = g.ptr<float>(y0 + 1);
       return (1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x0 + 1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x0 + 1]);
     };
-    return std::abs(at(fgx_) * nx + at(fgy_) * ny);
+    return std::abs(at(fgx) * nx + at(fgy) * ny);
   };
   struct Site {
     Eigen::Vector3d X;  // the model point, camera frame
